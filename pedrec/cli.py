@@ -1,0 +1,20 @@
+"""`pedrec` command line: model export, training, evaluation and inference."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from pedrec.cli_common import run
+
+#: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
+SUBCOMMANDS: list[str] = [
+    "pedrec.commands.config_cmd",
+]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    return run("pedrec", "PedRecNet: 2D/3D human pose, visibility and body/head orientation.", SUBCOMMANDS, argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

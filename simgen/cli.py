@@ -1,0 +1,20 @@
+"""`simgen` command line: mocap retargeting, rendering, dataset validation, export and statistics."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from pedrec.cli_common import run
+
+#: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
+SUBCOMMANDS: list[str] = [
+    "simgen.commands.validate_cmd",
+]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    return run("simgen", "Pedestrian simulation: retarget mocap, render labelled datasets.", SUBCOMMANDS, argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
