@@ -8,7 +8,6 @@ from pedrec.cli_common import run
 
 #: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
 SUBCOMMANDS: list[str] = [
-    "pedrec.commands.config_cmd",
 ]
 
 
