@@ -1,0 +1,196 @@
+"""COCO person keypoints (optionally with MEBOW body orientation) -> :class:`Sample`.
+
+Labels: 2D for the 17 COCO keypoints with v > 0; visibility label (v == 2 visible, v == 1 occluded)
+for every labelled keypoint; no 3D; body phi only where the MEBOW file has the annotation's key.
+The annotation file is indexed once into numpy arrays; samples are built on access and decode
+their image lazily.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from pedrec.dataset.files import ImageFile, load_json, require_dir, require_key
+from pedrec.dataset.mebow import load_mebow_orientations, mebow_key, mebow_phi
+from pedrec.dataset.sample import Sample
+from pedrec.skeleton import from_coco17
+
+#: Placeholder theta for samples that have body phi but no theta label (flag has_body_theta is False).
+UNLABELLED_THETA = 90.0
+
+
+def _person_category_id(data: dict, path: Path) -> int:
+    for cat in data.get("categories") or []:
+        if isinstance(cat, dict) and cat.get("name") == "person":
+            return int(require_key(cat, "id", path, "categories entry 'person'"))
+    return 1
+
+
+class CocoKeypoints(Sequence):
+    """COCO person-keypoint annotations as a list of :class:`Sample`.
+
+    Args:
+        annotation_file: a COCO ``person_keypoints_*.json``.
+        image_dir: folder holding the images named by ``images[].file_name``.
+        orientations: a MEBOW orientation JSON path or an already loaded ``{"<img>_<ann>": deg}`` dict.
+        min_keypoints: keep persons with at least this many labelled keypoints (0 keeps all).
+        skip_crowd: drop ``iscrowd`` annotations.
+        require_orientation: keep only persons that have a MEBOW label (e.g. MEBOW validation).
+        occlusion_labelled: the file tells v=1 (occluded) from v=2 (visible); if False, no
+            visibility labels are produced.
+        min_box_size: drop persons whose (clipped) box is smaller than this in width or height (px).
+    """
+
+    def __init__(
+        self,
+        annotation_file: str | Path,
+        image_dir: str | Path,
+        *,
+        orientations: str | Path | Mapping[str, float] | None = None,
+        min_keypoints: int = 1,
+        skip_crowd: bool = True,
+        require_orientation: bool = False,
+        occlusion_labelled: bool = True,
+        min_box_size: float = 1.0,
+        dataset_name: str = "coco",
+    ) -> None:
+        self.annotation_file = Path(annotation_file)
+        data = load_json(self.annotation_file, "COCO annotation file")
+        self.image_dir = require_dir(image_dir, "COCO image folder")
+        self.dataset_name = dataset_name
+        self.occlusion_labelled = occlusion_labelled
+        path = self.annotation_file
+        if not isinstance(data, dict):
+            raise ValueError(f"{path}: expected a JSON object with 'images' and 'annotations'")
+        images = require_key(data, "images", path, "top level")
+        annotations = require_key(data, "annotations", path, "top level")
+        if not isinstance(images, list) or not isinstance(annotations, list):
+            raise ValueError(f"{path}: 'images' and 'annotations' must be lists")
+
+        image_info: dict[int, tuple[str, float, float]] = {}
+        for i, img in enumerate(images):
+            where = f"images[{i}]"
+            img_id = int(require_key(img, "id", path, where))
+            name = str(require_key(img, "file_name", path, f"{where} (id {img_id})"))
+            image_info[img_id] = (name, float(img.get("width", 0) or 0), float(img.get("height", 0) or 0))
+
+        person = _person_category_id(data, path)
+        kept = []
+        for i, ann in enumerate(annotations):
+            where = f"annotations[{i}]"
+            ann_id = require_key(ann, "id", path, where)
+            where = f"annotation id {ann_id}"
+            img_id = int(require_key(ann, "image_id", path, where))
+            if ann.get("category_id", person) != person:
+                continue
+            if skip_crowd and ann.get("iscrowd", 0):
+                continue
+            if img_id not in image_info:
+                raise ValueError(f"{path}: {where} refers to image_id {img_id}, which is not in 'images'")
+            kps = require_key(ann, "keypoints", path, where)
+            bbox = require_key(ann, "bbox", path, where)
+            if not isinstance(kps, list) or len(kps) != 51:
+                raise ValueError(f"{path}: {where} field 'keypoints' must hold 17 x [x, y, v] (51 numbers)")
+            if not isinstance(bbox, list) or len(bbox) != 4:
+                raise ValueError(f"{path}: {where} field 'bbox' must be [x, y, w, h]")
+            kept.append((img_id, int(ann_id), kps, bbox))
+
+        n = len(kept)
+        self._image_ids = np.array([k[0] for k in kept], dtype=np.int64)
+        self._ann_ids = np.array([k[1] for k in kept], dtype=np.int64)
+        kps = np.array([k[2] for k in kept], dtype=np.float32).reshape(n, 17, 3)
+        boxes = np.array([k[3] for k in kept], dtype=np.float64).reshape(n, 4)
+        sizes = np.array([image_info[k[0]][1:] for k in kept], dtype=np.float64).reshape(n, 2)
+
+        # Clip boxes to the image where its size is known (COCO boxes sometimes overhang by a pixel).
+        x0, y0 = boxes[:, 0], boxes[:, 1]
+        x1, y1 = x0 + np.maximum(boxes[:, 2], 0), y0 + np.maximum(boxes[:, 3], 0)
+        known = (sizes[:, 0] > 0) & (sizes[:, 1] > 0)
+        w_lim = np.where(known, sizes[:, 0], np.inf)
+        h_lim = np.where(known, sizes[:, 1], np.inf)
+        x0, x1 = np.clip(x0, 0, w_lim), np.clip(x1, 0, w_lim)
+        y0, y1 = np.clip(y0, 0, h_lim), np.clip(y1, 0, h_lim)
+        boxes = np.stack([x0, y0, x1 - x0, y1 - y0], axis=1)
+
+        labelled = kps[:, :, 2] > 0
+        keep = (labelled.sum(axis=1) >= min_keypoints) & (boxes[:, 2] >= min_box_size) & (boxes[:, 3] >= min_box_size)
+
+        phi = np.full(n, np.nan)
+        self.num_orientation_labels = 0
+        if orientations is not None:
+            raw = orientations if isinstance(orientations, Mapping) else load_mebow_orientations(orientations)
+            phi_by_key = mebow_phi(dict(raw))
+            phi = np.array(
+                [phi_by_key.get(mebow_key(i, a), np.nan) for i, a in zip(self._image_ids, self._ann_ids, strict=True)],
+                dtype=np.float64,
+            ).reshape(n)
+            if require_orientation:
+                keep &= np.isfinite(phi)
+        elif require_orientation:
+            raise ValueError("require_orientation=True needs a MEBOW orientation file")
+
+        self._image_ids = self._image_ids[keep]
+        self._ann_ids = self._ann_ids[keep]
+        self._keypoints = kps[keep]
+        self._boxes = boxes[keep].astype(np.float32)
+        self._phi = phi[keep]
+        self._files = [image_info[int(i)][0] for i in self._image_ids]
+        self._sizes = sizes[keep]
+        self.num_orientation_labels = int(np.isfinite(self._phi).sum())
+        self._data = data
+        self._coco = None
+
+    @property
+    def coco(self):
+        """The pycocotools ``COCO`` index of the annotation file (built on first use; for evaluation)."""
+        if self._coco is None:
+            from pycocotools.coco import COCO
+
+            coco = COCO()
+            coco.dataset = self._data
+            with contextlib.redirect_stdout(io.StringIO()):
+                coco.createIndex()
+            self._coco = coco
+        return self._coco
+
+    def __len__(self) -> int:
+        return len(self._ann_ids)
+
+    def __getitem__(self, index: int) -> Sample:  # type: ignore[override]
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        n = len(self)
+        if not -n <= index < n:
+            raise IndexError(f"{self.dataset_name}: index {index} out of range for {n} samples")
+        index %= n
+        kps = self._keypoints[index]
+        joints, mapped = from_coco17(kps)
+        labelled = mapped & (joints[:, 2] > 0)
+        supported = labelled if self.occlusion_labelled else np.zeros_like(labelled)
+        image_id, ann_id = int(self._image_ids[index]), int(self._ann_ids[index])
+        sample = Sample(
+            dataset=self.dataset_name,
+            image_loader=ImageFile(self.image_dir / self._files[index]),
+            bbox=self._boxes[index].copy(),
+            joints_2d=np.where(labelled[:, None], joints[:, :2], 0.0).astype(np.float32),
+            joints_2d_valid=labelled,
+            visibility=supported & (joints[:, 2] == 2),
+            visibility_supported=supported,
+            key=mebow_key(image_id, ann_id),
+            meta={
+                "image_id": image_id,
+                "annotation_id": ann_id,
+                "file_name": self._files[index],
+                "image_size": (int(self._sizes[index, 0]), int(self._sizes[index, 1])),
+            },
+        )
+        phi = self._phi[index]
+        if np.isfinite(phi):
+            sample.body_orientation = np.array([UNLABELLED_THETA, phi], dtype=np.float32)
+            sample.has_body_phi = True
+        return sample

@@ -1,0 +1,84 @@
+"""The real-photo sim-to-real check set (``shared/data/real_persons/persons.json``) -> :class:`Sample`.
+
+104 people in 54 photographs, each with a person box; 45 of them carry COCO-17 keypoints
+(``keypoints_coco17``, v = 0/1/2). Where ``keypoints_occlusion_labelled`` is false the source only
+marks labelled joints (every labelled joint has v = 2), so no visibility label is produced there.
+No 3D and no orientation labels.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from pedrec.dataset.files import ImageFile, load_json, require_key
+from pedrec.dataset.sample import Sample
+from pedrec.skeleton import NUM_JOINTS, from_coco17
+
+
+class RealPersons(Sequence):
+    """The persons of a ``persons.json`` (a list of entries with ``id``, ``image``, ``bbox``)."""
+
+    def __init__(self, persons_file: str | Path, *, dataset_name: str = "real_persons") -> None:
+        self.persons_file = Path(persons_file)
+        data = load_json(self.persons_file, "real-persons file")
+        if not isinstance(data, list):
+            raise ValueError(f"{self.persons_file}: expected a JSON list of person entries")
+        self.root = self.persons_file.parent
+        self.dataset_name = dataset_name
+        path = self.persons_file
+        n = len(data)
+        self._ids: list[str] = []
+        self._images: list[str] = []
+        self._sources: list[str] = []
+        self._boxes = np.zeros((n, 4), dtype=np.float32)
+        self._keypoints = np.zeros((n, 17, 3), dtype=np.float32)
+        self._occlusion = np.zeros(n, dtype=bool)
+        for i, entry in enumerate(data):
+            where = f"entry {i}"
+            pid = str(require_key(entry, "id", path, where))
+            where = f"person {pid!r}"
+            self._ids.append(pid)
+            self._images.append(str(require_key(entry, "image", path, where)))
+            self._sources.append(str(entry.get("dataset", "")))
+            bbox = require_key(entry, "bbox", path, where)
+            if not isinstance(bbox, list) or len(bbox) != 4:
+                raise ValueError(f"{path}: {where} field 'bbox' must be [x, y, w, h]")
+            self._boxes[i] = bbox
+            if "keypoints_coco17" in entry:
+                kps = np.asarray(entry["keypoints_coco17"], dtype=np.float32)
+                if kps.shape != (17, 3):
+                    raise ValueError(f"{path}: {where} field 'keypoints_coco17' must be 17 x [x, y, v]")
+                self._keypoints[i] = kps
+                self._occlusion[i] = bool(require_key(entry, "keypoints_occlusion_labelled", path, where))
+
+    def __len__(self) -> int:
+        return len(self._ids)
+
+    @property
+    def num_with_keypoints(self) -> int:
+        return int(np.any(self._keypoints[:, :, 2] > 0, axis=1).sum())
+
+    def __getitem__(self, index: int) -> Sample:  # type: ignore[override]
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        n = len(self)
+        if not -n <= index < n:
+            raise IndexError(f"{self.dataset_name}: index {index} out of range for {n} samples")
+        index %= n
+        joints, mapped = from_coco17(self._keypoints[index])
+        labelled = mapped & (joints[:, 2] > 0)
+        supported = labelled if self._occlusion[index] else np.zeros(NUM_JOINTS, dtype=bool)
+        return Sample(
+            dataset=self.dataset_name,
+            image_loader=ImageFile(self.root / self._images[index]),
+            bbox=self._boxes[index].copy(),
+            joints_2d=np.where(labelled[:, None], joints[:, :2], 0.0).astype(np.float32),
+            joints_2d_valid=labelled,
+            visibility=supported & (joints[:, 2] == 2),
+            visibility_supported=supported,
+            key=self._ids[index],
+            meta={"image": self._images[index], "source_dataset": self._sources[index]},
+        )

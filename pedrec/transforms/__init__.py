@@ -1,0 +1,1 @@
+"""Person crops and training augmentation (numpy + OpenCV only, no torch)."""
