@@ -8,6 +8,7 @@ from pedrec.cli_common import run
 
 #: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
 SUBCOMMANDS: list[str] = [
+    "pedrec.commands.export_cmd",
 ]
 
 

@@ -1,0 +1,83 @@
+"""Model checkpoints: the model config, its weights and a generic ``extra`` dict, saved atomically.
+
+The file is a plain dict readable by ``torch.load(weights_only=True)``: only tensors, state dicts and plain
+containers (dict, list, tuple, str, int, float, bool, None) may go into ``extra`` (e.g. optimizer,
+scheduler and RNG states).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import torch
+from torch import nn
+
+from pedrec.nn.config import ModelConfig
+
+FORMAT = "pedrec-checkpoint"
+VERSION = 1
+
+
+def save(path: str | Path, model: nn.Module, model_config: ModelConfig, extra: dict[str, Any] | None = None) -> Path:
+    """Write the checkpoint to ``path`` via a temporary file in the same folder and os.replace."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    payload = {
+        "format": FORMAT,
+        "version": VERSION,
+        "model_config": model_config.to_dict(),
+        "model_state": {k: v.detach().cpu() for k, v in model.state_dict().items()},
+        "extra": dict(extra or {}),
+    }
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save(payload, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def read(path: str | Path, map_location: str | torch.device = "cpu") -> dict[str, Any]:
+    """Read and check a checkpoint file (weights only); raises ValueError naming the file."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint not found: {path}")
+    try:
+        data = torch.load(path, map_location=map_location, weights_only=True)
+    except Exception as exc:
+        raise ValueError(f"{path}: not a readable weights-only checkpoint ({exc})") from exc
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise ValueError(f"{path}: not a {FORMAT} file")
+    if data.get("version") != VERSION:
+        raise ValueError(f"{path}: unsupported checkpoint version {data.get('version')!r} (expected {VERSION})")
+    for key in ("model_config", "model_state", "extra"):
+        if not isinstance(data.get(key), dict):
+            raise ValueError(f"{path}: checkpoint key {key!r} is missing or not a dict")
+    return data
+
+
+def load(path: str | Path, map_location: str | torch.device = "cpu") -> tuple[nn.Module, dict[str, Any]]:
+    """-> (PedRecNet with the saved weights, in eval mode, extra). Pretrained files are not re-read."""
+    from pedrec.nn.model import PedRecNet
+
+    data = read(path, map_location)
+    try:
+        config = ModelConfig.from_dict(data["model_config"])
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: bad model_config: {exc}") from exc
+    model = PedRecNet(config)
+    try:
+        model.load_state_dict(data["model_state"])
+    except RuntimeError as exc:
+        raise ValueError(f"{path}: weights do not fit the model config: {exc}") from exc
+    model.to(map_location).eval()
+    return model, data["extra"]
