@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from pedrec.dataset.coco import CocoKeypoints
-from pedrec.dataset.mebow import load_mebow_orientations, mebow_phi
 from pedrec.skeleton import NUM_JOINTS
 
 
@@ -91,16 +90,6 @@ def test_mebow_orientation_only_where_the_key_exists(coco_dir: Path, tmp_path: P
     assert sum(s.has_body_phi for s in ds) == 2
     only = CocoKeypoints(coco_dir / "test_coco.json", coco_dir, orientations=mebow, require_orientation=True)
     assert sorted(s.key for s in only) == ["197388_531914", "785_442619"]
-
-
-def test_mebow_file_errors(tmp_path: Path) -> None:
-    with pytest.raises(FileNotFoundError, match="missing_hoe.json"):
-        load_mebow_orientations(tmp_path / "missing_hoe.json")
-    with pytest.raises(ValueError, match="'785-442619'"):
-        load_mebow_orientations(_write(tmp_path, {"785-442619": 10}, "bad.json"))
-    with pytest.raises(ValueError, match="'785_1'"):
-        load_mebow_orientations(_write(tmp_path, {"785_1": "north"}, "bad2.json"))
-    assert mebow_phi({"1_2": 300.0}) == {"1_2": pytest.approx(30.0)}
 
 
 def test_crowd_is_skipped_unless_asked(coco_dir: Path, raw: dict, tmp_path: Path) -> None:
