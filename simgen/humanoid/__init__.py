@@ -1,0 +1,1 @@
+"""Parametric MuJoCo humanoids: body parameters, joint table, MJCF builder, appearance, body/head frames."""

@@ -1,0 +1,155 @@
+"""The humanoid's joint table: hinge names, axes, default limits and the qpos layout.
+
+Every actor has a free root joint on the pelvis followed by 40 hinges, always in the order of
+``HINGES``; ball-like joints (spine, neck, head, shoulders, wrists, hips) are three hinges in the
+order flex, lateral/abduction, rotation. In the rest pose (all hinges 0) the body stands upright with
+the arms hanging at the sides, and every body frame is aligned with the pelvis frame:
+x forward (the facing direction), y to the body's left, z up.
+
+Sign conventions (positive angle, degrees in limits):
+- ``*_flex``: spine/neck/head bend forward; shoulder/hip swing the limb forward; elbow and knee bend;
+  wrist bends towards the palm (the palms face the thighs); ankle raises the toes; toes bend up.
+- ``*_lat`` (spine, neck, head): bend towards the body's left.  ``*_abd``: limb away from the midline.
+- ``*_rot``: spine/neck/head twist towards the body's left; limbs rotate outwards (external rotation).
+- ``ankle_inv``: sole turns towards the midline.
+Right-side hinges use the mirrored axis of their left twin, so equal angles give mirror poses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class HingeSpec:
+    """One hinge: its name (without side prefix), the body it moves, and its axis for the left side."""
+
+    name: str
+    body: str
+    axis: tuple[float, float, float]
+    sided: bool
+
+
+def _h(name: str, body: str, axis: tuple[float, float, float], sided: bool = False) -> HingeSpec:
+    return HingeSpec(name, body, axis, sided)
+
+
+_X, _Y, _Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
+_NX, _NY, _NZ = (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0)
+
+# Per side-less joint group, in kinematic order. Axes are for the left side.
+_CENTRAL = [
+    _h("lumbar_flex", "lumbar", _Y),
+    _h("lumbar_lat", "lumbar", _NX),
+    _h("lumbar_rot", "lumbar", _Z),
+    _h("chest_flex", "chest", _Y),
+    _h("chest_lat", "chest", _NX),
+    _h("chest_rot", "chest", _Z),
+    _h("neck_flex", "neck", _Y),
+    _h("neck_lat", "neck", _NX),
+    _h("neck_rot", "neck", _Z),
+    _h("head_flex", "head", _Y),
+    _h("head_lat", "head", _NX),
+    _h("head_rot", "head", _Z),
+]
+_ARM = [
+    _h("shoulder_flex", "upper_arm", _NY, True),
+    _h("shoulder_abd", "upper_arm", _X, True),
+    _h("shoulder_rot", "upper_arm", _Z, True),
+    _h("elbow_flex", "forearm", _NY, True),
+    _h("wrist_rot", "hand", _Z, True),
+    _h("wrist_flex", "hand", _NX, True),
+    _h("wrist_dev", "hand", _NY, True),
+]
+_LEG = [
+    _h("hip_flex", "thigh", _NY, True),
+    _h("hip_abd", "thigh", _X, True),
+    _h("hip_rot", "thigh", _Z, True),
+    _h("knee_flex", "shin", _Y, True),
+    _h("ankle_flex", "foot", _NY, True),
+    _h("ankle_inv", "foot", _NX, True),
+    _h("toe_flex", "toes", _NY, True),
+]
+
+#: Default joint limits in degrees, keyed by side-less hinge name (both sides share them).
+DEFAULT_JOINT_LIMITS: dict[str, tuple[float, float]] = {
+    "lumbar_flex": (-30.0, 60.0),
+    "lumbar_lat": (-30.0, 30.0),
+    "lumbar_rot": (-35.0, 35.0),
+    "chest_flex": (-20.0, 40.0),
+    "chest_lat": (-20.0, 20.0),
+    "chest_rot": (-25.0, 25.0),
+    "neck_flex": (-50.0, 60.0),
+    "neck_lat": (-40.0, 40.0),
+    "neck_rot": (-70.0, 70.0),
+    "head_flex": (-30.0, 30.0),
+    "head_lat": (-20.0, 20.0),
+    "head_rot": (-20.0, 20.0),
+    "shoulder_flex": (-60.0, 180.0),
+    "shoulder_abd": (-40.0, 180.0),
+    "shoulder_rot": (-90.0, 90.0),
+    "elbow_flex": (-5.0, 150.0),
+    "wrist_rot": (-90.0, 90.0),
+    "wrist_flex": (-70.0, 80.0),
+    "wrist_dev": (-30.0, 30.0),
+    "hip_flex": (-30.0, 125.0),
+    "hip_abd": (-30.0, 50.0),
+    "hip_rot": (-45.0, 45.0),
+    "knee_flex": (-5.0, 150.0),
+    "ankle_flex": (-50.0, 30.0),
+    "ankle_inv": (-25.0, 35.0),
+    "toe_flex": (-40.0, 60.0),
+}
+
+SIDES: tuple[str, str] = ("left", "right")
+
+
+def _mirror(axis: tuple[float, float, float]) -> tuple[float, float, float]:
+    # Mirroring across the sagittal (x-z) plane maps a rotation axis a to (-a_x, a_y, -a_z).
+    return (-axis[0] + 0.0, axis[1], -axis[2] + 0.0)
+
+
+@dataclass(frozen=True)
+class Hinge:
+    """A concrete hinge of one actor: full name, body name (both without actor prefix), axis, limit key."""
+
+    name: str
+    body: str
+    axis: tuple[float, float, float]
+    limit_key: str
+
+
+def _build_hinges() -> tuple[Hinge, ...]:
+    out = [Hinge(s.name, s.body, s.axis, s.name) for s in _CENTRAL]
+    for group in (_ARM, _LEG):
+        for side in SIDES:
+            for s in group:
+                axis = s.axis if side == "left" else _mirror(s.axis)
+                out.append(Hinge(f"{side}_{s.name}", f"{side}_{s.body}", axis, s.name))
+    return tuple(out)
+
+
+#: All hinges of one actor in qpos order (after the 7 free-joint coordinates).
+HINGES: tuple[Hinge, ...] = _build_hinges()
+HINGE_NAMES: tuple[str, ...] = tuple(h.name for h in HINGES)
+NUM_HINGES: int = len(HINGES)
+ROOT_JOINT_NAME: str = "root"
+#: qpos entries of one actor: 3 root position + 4 root quaternion (w, x, y, z) + one per hinge.
+ACTOR_NQ: int = 7 + NUM_HINGES
+
+
+def actor_qpos_slice(model: object, actor: str) -> slice:
+    """The contiguous qpos slice of one actor (free joint first, then ``HINGE_NAMES``)."""
+    jid = model.joint(f"{actor}{ROOT_JOINT_NAME}").id  # type: ignore[attr-defined]
+    start = int(model.jnt_qposadr[jid])  # type: ignore[attr-defined]
+    return slice(start, start + ACTOR_NQ)
+
+
+def hinge_qpos_addresses(model: object, actor: str) -> np.ndarray:
+    """qpos address of every hinge of ``actor`` in ``HINGE_NAMES`` order, shape (NUM_HINGES,)."""
+    return np.array(
+        [model.jnt_qposadr[model.joint(f"{actor}{n}").id] for n in HINGE_NAMES],  # type: ignore[attr-defined]
+        dtype=np.int64,
+    )
