@@ -9,6 +9,7 @@ from pedrec.cli_common import run
 #: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
 SUBCOMMANDS: list[str] = [
     "simgen.commands.validate_cmd",
+    "simgen.commands.stats_cmd",
 ]
 
 
