@@ -245,3 +245,38 @@ def test_real_coco_sample_round_trip(shared_data: Path) -> None:
         np.testing.assert_array_equal(enc["visibility"][v] > 0, s.visibility[perm][v])
         assert not enc["joints_3d_valid"].any() and not enc["has_body_phi"]
     assert 0 < flips < len(ds)
+
+
+def _forward_from_hips(joints_3d: np.ndarray) -> np.ndarray:
+    """Body forward direction implied by the 3D hips: up x (left_hip - right_hip) (PedRec camera frame)."""
+    lr = joints_3d[JOINT_INDEX["left_hip"]] - joints_3d[JOINT_INDEX["right_hip"]]
+    return np.cross([0.0, 1.0, 0.0], lr)
+
+
+def test_flip_on_simulated_samples(tmp_path: Path) -> None:
+    """Sim-format samples (pedrec.dataset.testing: side-coloured joint dots, consistent 3D and orientation):
+    after a flip each limb label sits on the dot of its twin, and phi -> 180 - phi agrees with the flipped 3D."""
+    from pedrec.dataset.reader import DatasetReader
+    from pedrec.dataset.testing import make_dataset
+    from pedrec.geometry import direction_to_angles
+    from pedrec.skeleton import JOINT_COLORS
+
+    root = make_dataset(tmp_path / "sim", frames=4, persons_per_frame=1, shards=1, width=320, height=240,
+                        distances_mm=(2500.0, 3000.0))  # fmt: skip
+    reader = DatasetReader(root)
+    colours = np.array(JOINT_COLORS)
+    limbs = [JOINT_INDEX[f"{side}_{n}"] for side in ("left", "right") for n in ("shoulder", "elbow", "wrist", "knee")]
+    for i in range(len(reader)):
+        sample = reader[i]
+        assert sample.has_body_phi
+        for flip in (False, True):
+            crop, lab = crop_sample(sample, AugmentParams(flip=flip), OUT)
+            perm = FLIP_PERMUTATION if flip else np.arange(NUM_JOINTS)
+            for j in limbs:
+                assert lab["joints_2d_valid"][j]
+                u, v = lab["joints_2d"][j]
+                assert np.abs(crop[int(v), int(u)].astype(int) - colours[perm[j]]).sum() <= 30, (i, flip, j)
+            phi_3d = direction_to_angles(_forward_from_hips(lab["joints_3d"]))[1]
+            assert float(np.abs((phi_3d - lab["body_orientation"][1] + 180) % 360 - 180)) < 1e-3
+        _, flipped = crop_sample(sample, AugmentParams(flip=True), OUT)
+        assert flipped["body_orientation"][1] == pytest.approx((180.0 - sample.body_orientation[1]) % 360.0, abs=1e-6)
