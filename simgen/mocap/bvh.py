@@ -312,7 +312,8 @@ def bvh_text(clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int = 6
     rot_names = " ".join(f"{a}rotation" for a in order)
 
     def num(v: float) -> str:
-        return f"{v:.{decimals}f}".rstrip("0").rstrip(".")
+        txt = f"{v:.{decimals}f}".rstrip("0").rstrip(".")
+        return "0" if txt == "-0" else txt
     out: list[str] = ["HIERARCHY"]
     columns: list[np.ndarray] = []
     with warnings.catch_warnings():
@@ -351,6 +352,7 @@ def bvh_text(clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int = 6
     buf = io.StringIO()
     np.savetxt(buf, np.concatenate(columns, axis=1), fmt=f"%.{decimals}f", delimiter=" ")
     motion = re.sub(r"(\d)\.?0+(?= |$)", r"\1", buf.getvalue(), flags=re.M)
+    motion = re.sub(r"(?<![\d.])-0(?= |$)", "0", motion, flags=re.M)
     return "\n".join(out) + "\n" + motion
 
 
@@ -363,6 +365,7 @@ def write_bvh(clip: Clip, path: str | Path, unit: str = "cm", order: str = "ZXY"
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
