@@ -82,21 +82,25 @@ class CocoKeypoints(Sequence):
         person = _person_category_id(data, path)
         kept = []
         for i, ann in enumerate(annotations):
-            where = f"annotations[{i}]"
-            ann_id = require_key(ann, "id", path, where)
-            where = f"annotation id {ann_id}"
-            img_id = int(require_key(ann, "image_id", path, where))
+            # Plain indexing first (fast on 150k annotations); require_key explains any failure.
+            try:
+                ann_id, img_id = ann["id"], int(ann["image_id"])
+            except (KeyError, TypeError, ValueError):
+                require_key(ann, "id", path, f"annotations[{i}]")
+                require_key(ann, "image_id", path, f"annotation id {ann['id']}")
+                raise ValueError(f"{path}: annotation id {ann['id']} field 'image_id' is not an integer") from None
             if ann.get("category_id", person) != person:
                 continue
             if skip_crowd and ann.get("iscrowd", 0):
                 continue
+            where = f"annotation id {ann_id}"
             if img_id not in image_info:
                 raise ValueError(f"{path}: {where} refers to image_id {img_id}, which is not in 'images'")
             kps = require_key(ann, "keypoints", path, where)
             bbox = require_key(ann, "bbox", path, where)
-            if not isinstance(kps, list) or len(kps) != 51:
+            if type(kps) is not list or len(kps) != 51:
                 raise ValueError(f"{path}: {where} field 'keypoints' must hold 17 x [x, y, v] (51 numbers)")
-            if not isinstance(bbox, list) or len(bbox) != 4:
+            if type(bbox) is not list or len(bbox) != 4:
                 raise ValueError(f"{path}: {where} field 'bbox' must be [x, y, w, h]")
             kept.append((img_id, int(ann_id), kps, bbox))
 

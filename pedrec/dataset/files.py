@@ -56,6 +56,11 @@ def require_dir(path: str | Path, what: str) -> Path:
 
 def require_key(obj: Any, key: str, file: str | Path, where: str = "") -> Any:
     """obj[key], or a ValueError naming the file, the place in it and the missing field."""
+    if isinstance(obj, dict):  # fast path: readers call this once per field of large files
+        try:
+            return obj[key]
+        except KeyError:
+            raise ValueError(f"{file}: {where or 'entry'} has no field {key!r}") from None
     if not isinstance(obj, Mapping):
         raise ValueError(f"{file}: {where or 'entry'} is not an object (got {type(obj).__name__})")
     if key not in obj:
