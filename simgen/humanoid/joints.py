@@ -2,9 +2,10 @@
 
 Every actor has a free root joint on the pelvis followed by 40 hinges, always in the order of
 ``HINGES``; ball-like joints (spine, neck, head, shoulders, wrists, hips) are three hinges in the
-order flex, lateral/abduction, rotation. In the rest pose (all hinges 0) the body stands upright with
-the arms hanging at the sides, and every body frame is aligned with the pelvis frame:
-x forward (the facing direction), y to the body's left, z up.
+order flex, lateral/abduction, rotation; MuJoCo composes them as R = R_flex R_lat R_rot (intrinsic: each
+later hinge turns about its axis as already moved by the earlier ones). In the rest pose (all hinges 0)
+the body stands upright with the arms hanging at the sides, and every body frame is aligned with the
+pelvis frame: x forward (the facing direction), y to the body's left, z up.
 
 Sign conventions (positive angle, degrees in limits):
 - ``*_flex``: spine/neck/head bend forward; shoulder/hip swing the limb forward; elbow and knee bend;
