@@ -124,13 +124,21 @@ class H36M(Sequence):
             npz = np.load(path, allow_pickle=False)
         except (ValueError, OSError) as e:
             raise ValueError(f"{path}: not a readable numpy .npz file ({e})") from None
+        fields = {}
         with npz:
             for key in ("imgname", "part", "S"):
                 if key not in npz.files:
                     raise ValueError(f"{path}: missing field {key!r} (has: {', '.join(npz.files)})")
-            names = npz["imgname"][::subsample]
-            part = np.asarray(npz["part"][::subsample], dtype=np.float64)
-            S = np.asarray(npz["S"][::subsample], dtype=np.float64)
+                try:
+                    fields[key] = npz[key][::subsample]
+                except ValueError as e:  # e.g. an object array, which allow_pickle=False refuses
+                    raise ValueError(f"{path}: field {key!r} cannot be read ({e})") from None
+        names = fields["imgname"]
+        try:
+            part = np.asarray(fields["part"], dtype=np.float64)
+            S = np.asarray(fields["S"], dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"{path}: fields 'part' and 'S' must be numeric arrays") from None
         n = len(names)
         if part.shape[0] != n or S.shape[0] != n:
             raise ValueError(f"{path}: imgname, part and S have different lengths")

@@ -12,7 +12,7 @@ import pytest
 from pedrec.dataset.h36m import H36M, load_cameras, parse_imgname
 from pedrec.dataset.testing import CANONICAL_POSE_MM
 from pedrec.geometry import project
-from pedrec.skeleton import H36M17_TO_PEDREC, JOINT_INDEX, ROOT_JOINT, to_h36m17
+from pedrec.skeleton import H36M17_TO_PEDREC, JOINT_INDEX, PEDREC_FROM_H36M32, ROOT_JOINT, to_h36m17
 
 F, C = (1145.0, 1143.8), (512.5, 515.4)
 SEQUENCES = ("S1_Directions_1.54138969", "S9_Walking.55011271")
@@ -146,3 +146,23 @@ def test_camera_pickle_refuses_code(tmp_path: Path, capsys: pytest.CaptureFixtur
         pickle.dump({("S1", "1"): {"c": np.zeros(2)}}, f)
     with pytest.raises(ValueError, match="has no field 'f'"):
         load_cameras(p)
+
+
+def test_32_joint_annotations_add_hand_and_foot_ends(h36m_root: tuple[Path, dict], tmp_path: Path) -> None:
+    root, raw = h36m_root
+    n = len(raw["names"])
+    rng = np.random.default_rng(1)
+    S = np.concatenate([rng.uniform(-1, 1, (n, 32, 2)), rng.uniform(4, 6, (n, 32, 1)), np.ones((n, 32, 1))], axis=2)
+    part = np.concatenate([rng.uniform(0, 1000, (n, 32, 2)), np.ones((n, 32, 1))], axis=2)
+    npz = tmp_path / "h36m_32.npz"
+    np.savez(npz, imgname=np.array(raw["names"]), part=part, S=S)
+    s = H36M(npz, root / "images")[2]
+    assert s.joints_3d_valid.sum() == len(PEDREC_FROM_H36M32) == 21
+    foot = JOINT_INDEX["left_foot_end"]
+    src = PEDREC_FROM_H36M32[foot]
+    np.testing.assert_allclose(s.joints_3d[foot], (S[2, src, :3] - S[2, 0, :3]) * [1000, -1000, 1000], atol=1e-3)
+    np.testing.assert_allclose(s.joints_2d[foot], part[2, src, :2], atol=1e-3)
+    bad = tmp_path / "obj.npz"
+    np.savez(bad, imgname=np.array(raw["names"], dtype=object), part=part, S=S)
+    with pytest.raises(ValueError, match="field 'imgname' cannot be read"):
+        H36M(bad, root / "images")
