@@ -40,10 +40,13 @@ _PICKLE_ALLOWED = {
 }
 
 
+_CAMERA_ARRAYS = frozenset({"R", "T", "f", "c", "k", "p"})
+
+
 class _ArrayOnlyUnpickler(pickle.Unpickler):
     """Unpickler that refuses every global except numpy array/dtype reconstruction."""
 
-    def find_class(self, module: str, name: str):  # noqa: D401
+    def find_class(self, module: str, name: str):
         if (module, name) in _PICKLE_ALLOWED:
             return super().find_class(module, name)
         raise pickle.UnpicklingError(f"global {module}.{name} is not allowed in a camera file")
@@ -68,7 +71,7 @@ def load_cameras(path: str | Path) -> dict[tuple[str, str], dict]:
             if field not in cam:
                 raise ValueError(f"{p}: camera {key!r} has no field {field!r}")
         out[(str(key[0]), str(key[1]))] = {
-            k: (np.asarray(v, dtype=np.float64).reshape(-1) if k in "RTfckp" else v) for k, v in cam.items()
+            k: (np.asarray(v, dtype=np.float64).reshape(-1) if k in _CAMERA_ARRAYS else v) for k, v in cam.items()
         }
     return out
 

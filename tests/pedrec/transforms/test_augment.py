@@ -118,7 +118,8 @@ def test_augmented_labels_still_land_on_dots() -> None:
             assert _colour_at(crop, lab["joints_2d"][j]) == perm[j]
 
 
-def test_rotation_turns_3d_like_the_image() -> None:
+@pytest.mark.parametrize("flip", [False, True])
+def test_rotation_turns_3d_like_the_image(flip: bool) -> None:
     """2D offsets from the crop centre and the 3D pose turn together (3D y up, image y down)."""
     c = BOX[:2] + BOX[2:] / 2
     j3 = np.zeros((NUM_JOINTS, 3))
@@ -130,7 +131,7 @@ def test_rotation_turns_3d_like_the_image() -> None:
         joints_2d=(c + k * j3[:, :2] * [1, -1]).astype(np.float32), joints_2d_valid=np.ones(NUM_JOINTS, bool),
         joints_3d=j3.astype(np.float32), joints_3d_valid=np.ones(NUM_JOINTS, bool),
     )  # fmt: skip
-    _, lab = crop_sample(s, AugmentParams(scale=1.0, rotation_deg=27.0), OUT)
+    _, lab = crop_sample(s, AugmentParams(scale=1.0, rotation_deg=27.0, flip=flip), OUT)
     offs = (lab["joints_2d"] - [OUT[1] / 2, OUT[0] / 2]) * [1, -1] / k
     v = lab["joints_2d_valid"]
     assert v.sum() > 15
@@ -139,10 +140,11 @@ def test_rotation_turns_3d_like_the_image() -> None:
     hip = JOINT_INDEX["hip_center"]
     r = np.radians(27.0)
     p = j3[JOINT_INDEX["head_upper"], :2]
+    turned = np.array([p[0] * np.cos(r) - p[1] * np.sin(r), p[0] * np.sin(r) + p[1] * np.cos(r)])
+    if flip:
+        turned[0] = -turned[0]
     np.testing.assert_allclose(
-        lab["joints_3d"][JOINT_INDEX["head_upper"], :2] - lab["joints_3d"][hip, :2],
-        [p[0] * np.cos(r) - p[1] * np.sin(r), p[0] * np.sin(r) + p[1] * np.cos(r)],
-        atol=1e-3,
+        lab["joints_3d"][JOINT_INDEX["head_upper"], :2] - lab["joints_3d"][hip, :2], turned, atol=1e-3
     )
 
 
