@@ -68,7 +68,7 @@ def normalized_entropy(counts: np.ndarray) -> float | None:
     if total <= 0 or c.size < 2:
         return None
     p = c[c > 0] / total
-    return float(-(p * np.log(p)).sum() / np.log(c.size))
+    return float(np.clip(-(p * np.log(p)).sum() / np.log(c.size), 0.0, 1.0))  # clip rounding to [0, 1]
 
 
 def histogram(values: np.ndarray, edges: np.ndarray) -> np.ndarray:

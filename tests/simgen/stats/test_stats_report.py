@@ -149,3 +149,24 @@ def test_h36m_layout(tmp_path):
         assert labels.actions.tolist() == ["Walking", "Walking"]
     with pytest.raises(FileNotFoundError):
         open_dataset(f"h36m:{tmp_path / 'nothing.npz'}")
+
+
+def test_tud_layout(tmp_path):
+    """Three persons in two test images; boxes 30x40, 60x80, 90x120 and continuous orientations."""
+    rects = {"test/00001.png": [(0, 0, 30, 40), (10, 10, 70, 90)], "test/00002.png": [(5, 5, 95, 125)]}
+    xml = ["<annotationlist>"]
+    for name, boxes in rects.items():
+        xml.append(f"<annotation><image><name>{name}</name></image>")
+        for x1, y1, x2, y2 in boxes:
+            xml.append(f"<annorect><x1>{x1}</x1><y1>{y1}</y1><x2>{x2}</x2><y2>{y2}</y2></annorect>")
+        xml.append("</annotation>")
+    xml.append("</annotationlist>")
+    (tmp_path / "viewpoints_test.al").write_text("".join(xml))
+    (tmp_path / "finalMeanAnnotationTUD.csv").write_text(
+        "image,orientation\ntest_00001,10\ntest_00001,100\ntest_00002,190\n"
+    )
+    labels = open_dataset(f"tud:{tmp_path}")
+    assert labels.kind == "tud" and labels.n == 3
+    np.testing.assert_allclose(labels.b2d, [50.0, 100.0, 150.0])
+    np.testing.assert_allclose(labels.body_phi, [10.0, 100.0, 190.0])
+    assert np.isnan(labels.body_theta).all() and np.isnan(labels.d).all()
