@@ -26,8 +26,14 @@ import numpy as np
 from pedrec.codecs import encode_joints_2d, encode_joints_3d, encode_orientation
 from pedrec.dataset.sample import Sample
 from pedrec.geometry import flip_joint_flags, flip_joints_2d, flip_joints_3d, flip_orientation
-from pedrec.transforms.crops import BOX_PADDING, DEFAULT_OUTPUT_SIZE, box_to_center_size, crop_affine, transform_points
-from pedrec.transforms.crops import warp_image as _warp
+from pedrec.transforms.crops import (
+    BOX_PADDING,
+    DEFAULT_OUTPUT_SIZE,
+    box_to_center_size,
+    crop_affine,
+    transform_points,
+    warp_image,
+)
 
 #: ImageNet normalisation of RGB in [0, 1] (the same values as pedrec.nn.model, which is torch-side).
 IMAGENET_MEAN: np.ndarray = np.array([0.485, 0.456, 0.406], dtype=np.float32)
@@ -134,7 +140,7 @@ def crop_sample(
     vis &= inside
     if image is None:
         image = sample.load_image()
-    crop = _warp(image, affine, output_size)
+    crop = warp_image(image, affine, output_size)
     labels = {
         "joints_2d": np.where(v2[:, None], joints_2d, 0.0),
         "joints_2d_valid": v2,
