@@ -124,3 +124,17 @@ def test_breakdown_tables():
     text = markdown_table(actions, columns=["action", "n", "body_phi_mae"])
     assert text.splitlines()[0] == "| action | n | body_phi_mae |"
     assert "| run | 3 | 23.3 |" in text
+
+
+def test_eval_modules_import_neither_torch_nor_mujoco():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import pedrec.eval.metrics, pedrec.eval.coco_eval, pedrec.eval.summary, pedrec.eval.breakdown\n"
+        "import pedrec.eval.tables\n"
+        "bad = [m for m in ('torch', 'mujoco') if m in sys.modules]\n"
+        "assert not bad, bad\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
