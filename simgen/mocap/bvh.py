@@ -296,14 +296,19 @@ def read_bvh(path: str | Path, unit: str = "auto", up_axis: str = "y") -> Clip:
     return parse_bvh(decode_text(data, str(path)), path, unit=unit, up_axis=up_axis)
 
 
-def bvh_text(clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int = 6, y_up: bool = True) -> str:
+def bvh_text(
+    clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int | None = None, y_up: bool = True
+) -> str:
     """BVH text for a clip: root with 6 channels, 3 rotation channels per joint in ``order`` (intrinsic), plus
-    position channels on joints that have ``joint_translations``. ``y_up`` writes the conventional Y-up axes."""
+    position channels on joints that have ``joint_translations``. ``y_up`` writes the conventional Y-up axes.
+    ``decimals`` defaults to enough digits for 1e-8 m length resolution (and at least 6 for degrees)."""
     if unit not in UNIT_SCALES:
         raise ValueError(f"unknown unit {unit!r}; expected one of {sorted(UNIT_SCALES)}")
     if sorted(order.upper()) != ["X", "Y", "Z"]:
         raise ValueError(f"rotation order must be a permutation of XYZ, got {order!r}")
     order = order.upper()
+    if decimals is None:
+        decimals = max(6, int(np.ceil(np.log10(UNIT_SCALES[unit] / 1e-8))))
     c = clip.to_y_up() if y_up else clip
     s = 1.0 / UNIT_SCALES[unit]
     moved = np.zeros(c.num_joints, dtype=bool)
@@ -356,7 +361,9 @@ def bvh_text(clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int = 6
     return "\n".join(out) + "\n" + motion
 
 
-def write_bvh(clip: Clip, path: str | Path, unit: str = "cm", order: str = "ZXY", decimals: int = 6) -> Path:
+def write_bvh(
+    clip: Clip, path: str | Path, unit: str = "cm", order: str = "ZXY", decimals: int | None = None
+) -> Path:
     """Write a clip as a Y-up BVH file atomically (temporary name, then os.replace); returns the path."""
     path = Path(path)
     text = bvh_text(clip, unit=unit, order=order, decimals=decimals)
