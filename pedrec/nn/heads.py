@@ -54,7 +54,7 @@ class Pose3DHead(nn.Module):
         f = self.deconv(x)
         logits = self.heatmap(f)
         xy, probs = soft_argmax_2d(logits)
-        z = (probs * torch.sigmoid(self.depth(f).float())).sum(dim=(2, 3))
+        z = (probs * torch.sigmoid(self.depth(f).float())).sum(dim=(2, 3)).clamp(0.0, 1.0)  # rounding can pass 1
         return torch.stack([xy[..., 0], 1.0 - xy[..., 1], z], dim=-1), logits
 
 
