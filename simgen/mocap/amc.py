@@ -390,7 +390,7 @@ def parse_amc(text: str, skeleton: AsfSkeleton, path: str | Path = "<string>", f
 
     for line, s in lines[i:]:
         parts = s.split()
-        if len(parts) == 1 and parts[0].isdigit():
+        if len(parts) == 1 and re.fullmatch(r"[0-9]+", parts[0]):
             num = int(parts[0])
             if n_frames:
                 close_frame(line)

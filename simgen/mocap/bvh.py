@@ -112,7 +112,7 @@ def _parse_hierarchy(tokens: list[tuple[str, int]], path: str) -> list[_Joint]:
             if j.channels is not None:
                 raise MocapParseError(path, line, f"second CHANNELS in joint {j.name!r}")
             ntok, nline = nxt("a channel count")
-            if not re.fullmatch(r"\d{1,2}", ntok):
+            if not re.fullmatch(r"[0-9]{1,2}", ntok):
                 raise MocapParseError(path, nline, f"bad channel count {ntok!r} in joint {j.name!r}")
             chans = []
             for _ in range(int(ntok)):
@@ -192,14 +192,14 @@ def parse_bvh(text: str, path: str | Path = "<string>", unit: str = "auto", up_a
         return ln[len(key) :].strip(), idx
 
     value, idx = header(motion_line + 1, "Frames:")
-    if not re.fullmatch(r"\d{1,9}", value):
+    if not re.fullmatch(r"[0-9]{1,9}", value):
         raise MocapParseError(path, idx + 1, f"bad frame count {value!r}")
     n_frames = int(value)
     if n_frames < 1:
         raise MocapParseError(path, idx + 1, "Frames must be at least 1")
     value, idx = header(idx + 1, "Frame Time:")
     frame_time = _float(value, path, idx + 1, "Frame Time")
-    if frame_time <= 0:
+    if frame_time < 1e-9:
         raise MocapParseError(path, idx + 1, f"Frame Time must be positive, got {value!r}")
     first = idx + 1
     data = lines[first:]
