@@ -151,6 +151,10 @@ def sample_appearance(seed: int | np.random.Generator) -> Appearance:
     hair = _jitter(rng, _HAIR[hair_idx], 0.03)
     style = str(rng.choice(HAIR_STYLES, p=[0.45, 0.3, 0.12, 0.13]))
     shirt_base = _hsv(rng.random(), rng.uniform(0.0, 0.9), rng.uniform(0.15, 0.95))
+    for _ in range(8):  # a shirt in the skin's colour would read as a bare torso
+        if np.linalg.norm(np.subtract(shirt_base, skin)) > 0.25:
+            break
+        shirt_base = _hsv(rng.random(), rng.uniform(0.0, 0.9), rng.uniform(0.15, 0.95))
     shirt = _garment(rng, shirt_base, PATTERNS, (0.45, 0.2, 0.08, 0.12, 0.15))
     if rng.random() < 0.7:
         trousers_base = _jitter(rng, _TROUSER_BASE[int(rng.integers(len(_TROUSER_BASE)))], 0.04)

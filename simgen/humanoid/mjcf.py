@@ -56,20 +56,20 @@ class _Sizes:
     def __init__(self, d: Dimensions) -> None:
         s = d.height / 1.75
         g = d.girth
-        self.thigh_top = 0.074 * s * g**0.9
-        self.knee = 0.048 * s * g**0.6
+        self.thigh_top = 0.074 * s * g**1.2
+        self.knee = 0.048 * s * g**0.8
         self.ankle = 0.031 * s * g**0.4
-        self.ua_top = 0.045 * s * g**0.9
-        self.elbow = 0.034 * s * g**0.6
+        self.ua_top = 0.045 * s * g**1.15
+        self.elbow = 0.034 * s * g**0.8
         self.wrist = 0.025 * s * g**0.4
-        self.neck = 0.052 * s * g**0.5
-        self.hips = max(0.165 * s * g**0.8, d.hip_half + 0.75 * self.thigh_top)
-        self.pelvis_depth = 0.105 * s * g**0.9
-        self.waist = min(0.135 * s * g**0.9, self.hips * 1.02)
-        self.waist_depth = 0.095 * s * g**1.3
-        self.chest = min(0.15 * s * g**0.8, d.shoulder_half - 0.45 * self.ua_top)
+        self.neck = 0.052 * s * g**0.7
+        self.hips = max(0.165 * s * g**1.1, d.hip_half + 0.75 * self.thigh_top)
+        self.pelvis_depth = 0.105 * s * g**1.3
+        self.waist = min(0.135 * s * g**1.5, self.hips * 1.05)
+        self.waist_depth = 0.095 * s * g**2.2
+        self.chest = min(0.15 * s * g**1.1, d.shoulder_half - 0.45 * self.ua_top)
         self.chest = max(self.chest, 0.6 * d.shoulder_half)
-        self.chest_depth = 0.105 * s * g**0.9
+        self.chest_depth = 0.105 * s * g**1.5
         self.shoulder_top = d.shoulder_half + 0.35 * self.ua_top
         self.foot_half_w = 0.19 * d.foot * g**0.3
         self.hand_w = 0.046 * s * g**0.3
@@ -122,23 +122,39 @@ def _torso_piece(profile: np.ndarray, t_len: float, zn0: float, zn1: float, orig
     return meshes.loft(rings, axis="z", n_around=18, exponent=2.3)
 
 
+_HEAD_KEYS = np.array(
+    [  # (z, half depth x, half width y, x centre) as shares of the head height (chin to top)
+        (0.00, 0.09, 0.10, 0.15),
+        (0.05, 0.19, 0.19, 0.12),
+        (0.15, 0.31, 0.26, 0.06),
+        (0.30, 0.40, 0.295, 0.03),
+        (0.50, 0.45, 0.32, 0.0),
+        (0.70, 0.44, 0.31, -0.02),
+        (0.86, 0.36, 0.26, -0.03),
+        (0.95, 0.22, 0.16, -0.03),
+        (0.99, 0.08, 0.06, -0.03),
+    ]
+)
+
+
+def _head_shape(z: np.ndarray) -> np.ndarray:
+    """(half depth, half width, x centre) of the head at heights z (shares of the head height)."""
+    from scipy.interpolate import PchipInterpolator
+
+    return PchipInterpolator(_HEAD_KEYS[:, 0], _HEAD_KEYS[:, 1:], axis=0)(z)  # smooth, without overshoot
+
+
+def _face_x(z: float, y: float) -> float:
+    """x of the front of the head surface at height z and side offset y (shares of the head height)."""
+    b, a, cx = _head_shape(np.array([z]))[0]
+    return float(cx + b * np.sqrt(max(0.0, 1.0 - (y / a) ** 2)))
+
+
 def _head_mesh(hh: float) -> meshes.Mesh:
-    # (z, half depth x, half width y, x centre) as shares of the head height (chin to top)
-    key = np.array(
-        [
-            (0.00, 0.07, 0.07, 0.16),
-            (0.05, 0.16, 0.15, 0.13),
-            (0.15, 0.30, 0.23, 0.07),
-            (0.30, 0.40, 0.29, 0.03),
-            (0.50, 0.45, 0.32, 0.0),
-            (0.70, 0.44, 0.31, -0.02),
-            (0.86, 0.36, 0.26, -0.03),
-            (0.95, 0.22, 0.16, -0.03),
-            (0.99, 0.08, 0.06, -0.03),
-        ]
-    )
-    rings = np.stack([key[:, 0] * hh, key[:, 1] * hh, key[:, 2] * hh, key[:, 3] * hh, np.zeros(len(key))], axis=-1)
-    return meshes.loft(rings, axis="z", n_around=20)
+    z = np.linspace(0.0, 0.99, 18)
+    shape = _head_shape(z)
+    rings = np.stack([z * hh, shape[:, 0] * hh, shape[:, 1] * hh, shape[:, 2] * hh, np.zeros(len(z))], axis=-1)
+    return meshes.loft(rings, axis="z", n_around=28)
 
 
 def _hand_mesh(length: float, w: float, t: float) -> meshes.Mesh:
@@ -339,7 +355,12 @@ class _Builder:
             size=[0.42 * hh, 0.31 * hh, 0.48 * hh],
         )
         e = mj.mjtGeom.mjGEOM_ELLIPSOID
-        self.visual(head, "nose", e, "skin", pos=[0.44 * hh, 0.0, 0.40 * hh], size=[0.08 * hh, 0.045 * hh, 0.09 * hh])
+        nose_x = _face_x(0.40, 0.0)
+        self.visual(
+            head, "nose", e, "skin", pos=[(nose_x - 0.01) * hh, 0.0, 0.40 * hh], size=[0.08 * hh, 0.045 * hh, 0.09 * hh]
+        )
+        self.site(head, "nose", ((nose_x + 0.04) * hh, 0.0, 0.40 * hh))
+        eye_x = _face_x(0.55, 0.13) - 0.02  # the eye balls bulge 3% of the head height out of the face
         for side in ("left", "right"):
             sg = _side_sign(side)
             self.visual(
@@ -347,7 +368,7 @@ class _Builder:
                 f"{side}_eye",
                 mj.mjtGeom.mjGEOM_SPHERE,
                 "eyes",
-                pos=[0.385 * hh, sg * 0.13 * hh, 0.55 * hh],
+                pos=[eye_x * hh, sg * 0.13 * hh, 0.55 * hh],
                 size=[0.05 * hh, 0, 0],
             )
             self.visual(
@@ -355,12 +376,11 @@ class _Builder:
                 f"{side}_ear",
                 e,
                 "skin",
-                pos=[-0.01 * hh, sg * 0.31 * hh, 0.5 * hh],
+                pos=[-0.01 * hh, sg * 0.315 * hh, 0.5 * hh],
                 size=[0.075 * hh, 0.04 * hh, 0.115 * hh],
             )
-            self.site(head, f"{side}_eye", (0.40 * hh, sg * 0.13 * hh, 0.55 * hh))
+            self.site(head, f"{side}_eye", ((eye_x + 0.01) * hh, sg * 0.13 * hh, 0.55 * hh))
             self.site(head, f"{side}_ear", (-0.01 * hh, sg * 0.32 * hh, 0.5 * hh))
-        self.site(head, "nose", (0.48 * hh, 0.0, 0.40 * hh))
         self.site(head, "head_lower", (0.0, 0.0, 0.0))
         self.site(head, "head_upper", (-0.02 * hh, 0.0, 0.96 * hh))
         self.hair(head, hh)
@@ -370,7 +390,7 @@ class _Builder:
         if style == "bald":
             return
         e = self.mj.mjtGeom.mjGEOM_ELLIPSOID
-        self.visual(head, "hair", e, "hair", pos=[-0.06 * hh, 0.0, 0.62 * hh], size=[0.44 * hh, 0.325 * hh, 0.42 * hh])
+        self.visual(head, "hair", e, "hair", pos=[-0.04 * hh, 0.0, 0.63 * hh], size=[0.45 * hh, 0.33 * hh, 0.41 * hh])
         if style == "long":
             self.visual(
                 head, "hair_long", e, "hair", pos=[-0.22 * hh, 0.0, 0.38 * hh], size=[0.24 * hh, 0.31 * hh, 0.45 * hh]
@@ -506,12 +526,23 @@ def humanoid_xml(body: BodyParams | None = None, appearance: Appearance | None =
     return actor_spec(body, appearance).to_xml()  # type: ignore[attr-defined]
 
 
-def scene_spec(floor: bool = True) -> object:
-    """An empty scene: optional checkered floor plane (contype 1) and a light, offscreen buffer 1280x960."""
+def scene_spec(floor: bool = True, sky: bool = True) -> object:
+    """An empty scene: a light, an optional checkered floor plane (contype 1) and gradient sky; offscreen
+    buffer 1280x960."""
     import mujoco
 
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
+    if sky:
+        spec.add_texture(
+            name="sky",
+            type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+            builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+            width=64,
+            height=64,
+            rgb1=[0.62, 0.72, 0.85],
+            rgb2=[0.95, 0.95, 0.97],
+        )
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
