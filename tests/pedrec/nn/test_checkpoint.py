@@ -1,0 +1,66 @@
+"""pedrec.nn.checkpoint: atomic save, weights-only load, generic extra."""
+
+from __future__ import annotations
+
+import collections
+
+import pytest
+import torch
+
+from pedrec.nn import checkpoint
+from pedrec.nn.config import ModelConfig
+from pedrec.nn.model import PedRecNet
+
+
+def test_round_trip_restores_weights_config_and_extra(tmp_path, tiny_config):
+    cfg = ModelConfig(**{**tiny_config.to_dict(), "orientation_readout": "linear"})
+    model = PedRecNet(cfg)
+    opt = torch.optim.AdamW(model.head_2d.parameters(), lr=1e-3)  # small state: quick test
+    x = torch.randn(2, 3, 64, 64)
+    model(x).joints_2d.sum().backward()
+    opt.step()
+    extra = {"epoch": 3, "optimizer": opt.state_dict(), "rng": torch.get_rng_state(), "history": [0.5, 0.25]}
+    path = checkpoint.save(tmp_path / "sub" / "ck.pt", model, cfg, extra)
+    assert sorted(p.name for p in path.parent.iterdir()) == ["ck.pt"]  # no temporary file left behind
+    loaded, got = checkpoint.load(path)
+    assert loaded.config == cfg and not loaded.training
+    model.eval()
+    with torch.no_grad():
+        a, b = model(x), loaded(x)
+    for name in a._fields:
+        torch.testing.assert_close(getattr(a, name), getattr(b, name), rtol=0, atol=0)
+    assert got["epoch"] == 3 and got["history"] == [0.5, 0.25]
+    torch.testing.assert_close(got["rng"], extra["rng"])
+    opt2 = torch.optim.AdamW(loaded.head_2d.parameters(), lr=1e-3)
+    opt2.load_state_dict(got["optimizer"])
+    assert opt2.state_dict()["state"][0]["step"] == 1
+
+
+def test_save_replaces_existing_file(tmp_path, tiny_config):
+    path = tmp_path / "ck.pt"
+    checkpoint.save(path, PedRecNet(tiny_config), tiny_config, {"epoch": 1})
+    checkpoint.save(path, PedRecNet(tiny_config), tiny_config, {"epoch": 2})
+    assert checkpoint.load(path)[1]["epoch"] == 2
+
+
+class _Evil:
+    def __reduce__(self):
+        return (print, ("unpickled!",))
+
+
+def test_load_refuses_pickled_objects_and_foreign_files(tmp_path, tiny_config):
+    bad = tmp_path / "evil.pt"
+    torch.save({"format": checkpoint.FORMAT, "version": 1, "extra": {"x": _Evil()}}, bad)
+    with pytest.raises(ValueError, match="evil.pt"):
+        checkpoint.load(bad)
+    foreign = tmp_path / "foreign.pt"
+    torch.save(collections.OrderedDict(w=torch.zeros(1)), foreign)
+    with pytest.raises(ValueError, match="not a pedrec-checkpoint"):
+        checkpoint.load(foreign)
+    with pytest.raises(FileNotFoundError, match="nope.pt"):
+        checkpoint.load(tmp_path / "nope.pt")
+    other = PedRecNet(ModelConfig(**{**tiny_config.to_dict(), "deconv_channels": 8}))
+    mismatch = tmp_path / "mismatch.pt"
+    checkpoint.save(mismatch, other, tiny_config)  # weights of another width under this config
+    with pytest.raises(ValueError, match="do not fit"):
+        checkpoint.load(mismatch)
