@@ -77,7 +77,8 @@ class _Sizes:
 
 
 def _torso_profile(sz: _Sizes) -> np.ndarray:
-    """Key sections (zn, half width (y), half depth (x), x centre) with zn = 0 at the hips, 1 at the shoulders."""
+    """Key sections (zn, half width (y), half depth (x), x centre) with zn = 0 at the hip joints and 1 at the
+    neck base; the pelvis, lumbar and chest pieces are overlapping slices of it."""
     h, dp, w, dw, c, dc, st = (
         sz.hips,
         sz.pelvis_depth,
@@ -111,7 +112,7 @@ def _torso_piece(profile: np.ndarray, t_len: float, zn0: float, zn1: float, orig
             zn * t_len - origin_z,
             np.interp(zn, profile[:, 0], profile[:, 2]),  # a = x half-depth
             np.interp(zn, profile[:, 0], profile[:, 1]),  # b = y half-width
-            np.interp(zn, profile[:, 0], profile[:, 3]) * t_len / 0.5,
+            np.interp(zn, profile[:, 0], profile[:, 3]) * t_len / 0.5,  # x centres are given for a 0.5 m torso
             np.zeros_like(zn),
         ],
         axis=-1,
@@ -184,18 +185,11 @@ def _shoe_meshes(d: Dimensions, sz: _Sizes) -> tuple[meshes.Mesh, meshes.Mesh, f
         (tip - ball, 0.3 * w, z0 + 0.03 * fl, z0 + 0.1 * fl),
     ]
 
-    def build(rows: list, shift: float) -> meshes.Mesh:
-        r = np.array([(x - shift if shift else x, hw, 0.5 * (zt - zb), 0.0, 0.5 * (zt + zb)) for x, hw, zb, zt in rows])
+    def build(rows: list[tuple[float, float, float, float]]) -> meshes.Mesh:
+        r = np.array([(x, hw, 0.5 * (zt - zb), 0.0, 0.5 * (zt + zb)) for x, hw, zb, zt in rows])
         return meshes.loft(r, axis="x", n_around=14, exponent=3.0)
 
-    foot = build(rear, 0.0)
-    front_rows = [(x, hw, zb, zt) for x, hw, zb, zt in front]
-    toes = meshes.loft(
-        np.array([(x, hw, 0.5 * (zt - zb), 0.0, 0.5 * (zt + zb)) for x, hw, zb, zt in front_rows]),
-        axis="x",
-        n_around=14,
-        exponent=3.0,
-    )
+    foot, toes = build(rear), build(front)  # front rows are already relative to the ball (toes origin)
     return foot, toes, ball
 
 

@@ -14,6 +14,7 @@ file is missing; ``require_gpu=True`` turns a software renderer into an error.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import subprocess
 import sys
@@ -26,6 +27,8 @@ APT_PACKAGES: dict[str, str] = {"egl": "libegl1", "osmesa": "libosmesa6"}
 #: Substrings of GL_RENDERER that mean software rasterisation.
 SOFTWARE_RENDERERS: tuple[str, ...] = ("llvmpipe", "softpipe", "swrast", "software rasterizer")
 NVIDIA_EGL_VENDOR_FILE = "/usr/share/glvnd/egl_vendor.d/10_nvidia.json"
+
+log = logging.getLogger(__name__)
 
 _PROBE_SCRIPT = r"""
 import json, sys
@@ -62,6 +65,10 @@ class GLInfo:
 
     def to_manifest(self) -> dict[str, object]:
         return {**asdict(self), "software": self.is_software}
+
+    def describe(self) -> str:
+        kind = "software" if self.is_software else "hardware"
+        return f"MUJOCO_GL={self.backend}: {self.renderer} ({self.vendor}, OpenGL {self.version}, {kind})"
 
 
 def _install_hint(backends: tuple[str, ...] | list[str]) -> str:
@@ -132,8 +139,10 @@ def select_backend(
         try:
             info = probe(backend)
         except RenderBackendError as e:
+            log.info("render backend %s does not work: %s", backend, e)
             errors.append(str(e))
             continue
+        log.info("render backend: %s", info.describe())
         return check_gpu(info, require_gpu)
     raise RenderBackendError(
         "no offscreen OpenGL backend works (tried "

@@ -166,3 +166,20 @@ def test_mjcf_text_round_trips():
     assert model.nsite == 26
     assert model.nmeshvert < 5000  # modest meshes: rendering cost grows with them
     assert dimensions(sample_body(4)).height == sample_body(4).height
+
+
+def test_limits_stay_in_radians_when_attached_to_a_degree_spec():
+    scene = mujoco.MjSpec()  # MjSpec defaults to degrees; the actor's own compiler setting must win
+    assert scene.compiler.degree
+    add_actor(scene, prefix="a/")
+    model = scene.compile()
+    np.testing.assert_allclose(model.jnt_range[model.joint("a/left_knee_flex").id], np.radians([-5.0, 150.0]))
+
+
+def test_importing_the_package_does_not_import_mujoco():
+    import subprocess
+    import sys
+
+    code = "import sys, simgen.humanoid, simgen.render.backend; print('mujoco' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"

@@ -28,6 +28,7 @@ def test_probe_of_egl_reads_real_gl_strings():
     assert any(ch.isdigit() for ch in info.version)
     assert info.to_manifest()["renderer"] == info.renderer
     assert info.to_manifest()["software"] == info.is_software
+    assert info.describe().startswith("MUJOCO_GL=egl: " + info.renderer)
 
 
 def test_osmesa_probe_works_or_names_the_package():
@@ -47,6 +48,7 @@ def test_in_process_gl_info_matches_the_backend():
 
 def test_software_detection_and_gpu_requirement():
     assert LLVMPIPE.is_software and not NVIDIA.is_software
+    assert LLVMPIPE.describe().endswith("software)") and NVIDIA.describe().endswith("hardware)")
     assert check_gpu(LLVMPIPE, require_gpu=False) is LLVMPIPE
     assert check_gpu(NVIDIA, require_gpu=True) is NVIDIA
     with pytest.raises(RenderBackendError, match="llvmpipe") as e:
