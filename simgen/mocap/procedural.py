@@ -311,10 +311,10 @@ def turn_in_place(
     return pose.clip(fps, "turn", "turn_in_place", {"rate_deg": rate_deg, "seed": seed})
 
 
-def _standing(t: np.ndarray, st: dict[str, float]) -> _Pose:
+def _standing(t: np.ndarray, st: dict[str, float], sway: float = 0.01) -> _Pose:
+    """Standing on both feet with a slight weight shift of ``sway`` metres."""
     pose, _ = _locomotion(t, np.zeros((t.size, 2)), np.zeros(t.size), np.zeros(t.size), 0.0, 0.6, 0.0, st, 0.0)
-    sway = _smooth_noise(t, st["head_noise_seed"] + 1, 0.01, hz=0.2)
-    pose.root[:, 1] += sway  # weight shift; the legs follow by IK
+    pose.root[:, 1] += _smooth_noise(t, st["head_noise_seed"] + 1, sway, hz=0.2)  # weight shift; legs follow by IK
     hips = _hip_positions(pose, np.zeros(t.size), st["width"])
     for side, s in (("Left", 1.0), ("Right", -1.0)):
         ankle = np.column_stack([np.zeros(t.size), np.full(t.size, s * st["width"]), np.full(t.size, rig.ANKLE_HEIGHT)])
@@ -445,7 +445,7 @@ def rom(
     """Range-of-motion sweeps for SIM-ROM: each joint set of each group in `ROM_GROUPS` sweeps each of its axes
     0 -> lower limit -> upper limit -> 0 (limits: `rig.LIMITS`), standing. ``duration`` (if given) overrides
     ``seconds_per_sweep``. ``meta["segments"]`` lists (joints, axis, first frame, last frame) per sweep; the limits
-    are reached exactly on frames first + (n-1)/4 and first + 3(n-1)/4. The seed only varies the idle posture."""
+    are reached exactly on frames first + (n-1)/4 and first + 3(n-1)/4. The sweep is the same for every seed."""
     names = list(ROM_GROUPS) if groups is None else list(groups)
     for g in names:
         if g not in ROM_GROUPS:
@@ -461,10 +461,7 @@ def rom(
         raise ValueError("seconds_per_sweep must be positive")
     per = 4 * max(1, int(round(seconds_per_sweep * fps / 4))) + 1
     n = per * len(sweeps)
-    t = np.arange(n) / fps
-    st = _style(seed, 0.2)
-    pose = _standing(t, st)
-    pose.set("Spine", quat.IDENTITY)
+    pose = _Pose(n)  # the rest pose: standing straight, arms hanging; every sweep is the joint's whole rotation
     u = np.linspace(0.0, 1.0, per)
     segments = []
     for s_i, (g, joints, axis) in enumerate(sweeps):
