@@ -326,6 +326,18 @@ def _standing(t: np.ndarray, st: dict[str, float], sway: float = 0.01) -> _Pose:
     return pose
 
 
+def stand(seed: int = 0, duration: float = 4.0, fps: float = 30.0, sway_m: float = 0.01, style: float = 0.3) -> Clip:
+    """Stand idle: a slow weight shift of about ``sway_m`` metres, relaxed arms, small head movements (< 15 deg)."""
+    t = _frames(duration, fps)
+    st = _style(seed, style)
+    pose = _standing(t, st, sway=sway_m)
+    yaw = _smooth_noise(t, st["head_noise_seed"] + 2, np.deg2rad(10.0), hz=0.15)
+    pitch = st["head_pitch"] + _smooth_noise(t, st["head_noise_seed"] + 3, np.deg2rad(4.0), hz=0.2)
+    pose.set("Neck", _mul(_rz(0.4 * yaw), _ry(0.4 * pitch)))
+    pose.set("Head", _mul(_rz(0.6 * yaw), _ry(0.6 * pitch)))
+    return pose.clip(fps, "stand", "stand", {"sway_m": sway_m, "seed": seed})
+
+
 def _keyframes(t: np.ndarray, keys: np.ndarray) -> np.ndarray:
     """Values (T, D) moving with cosine ease between ``keys`` (K, D) spread evenly over the clip."""
     k = np.linspace(0.0, t[-1], len(keys))
@@ -488,6 +500,7 @@ MOTIONS: dict[str, Callable[..., Clip]] = {
     "walk_circle_ccw": functools.partial(walk_circle, clockwise=False),
     "walk_circle_cw": functools.partial(walk_circle, clockwise=True),
     "turn_in_place": turn_in_place,
+    "stand": stand,
     "look_around": look_around,
     "hitchhike": hitchhike,
     "wave": wave,

@@ -152,6 +152,18 @@ def test_turn_in_place():
     assert np.all((la[:, 2] < rig.ANKLE_HEIGHT + 1e-6) | (ra[:, 2] < rig.ANKLE_HEIGHT + 1e-6))
 
 
+def test_stand_keeps_feet_and_root_in_place():
+    clip = MOTIONS["stand"](seed=5, duration=6.0, fps=30.0)
+    assert clip.action == "stand"
+    assert np.abs(clip.root_translation[:, :2]).max() < 0.02
+    fk, _ = _fk(clip)
+    la, ra = _ankles(clip, fk)
+    np.testing.assert_allclose(np.c_[la[:, 2], ra[:, 2]], rig.ANKLE_HEIGHT, atol=1e-6)
+    np.testing.assert_allclose(np.diff(la, axis=0), 0.0, atol=1e-9)  # planted feet
+    y, p = _head_yaw_pitch(clip)
+    assert np.abs(y).max() < 15 and np.abs(p).max() < 15 and np.ptp(y) > 2
+
+
 def _head_yaw_pitch(clip):
     fk = clip.forward_kinematics()
     f = fk.rotations[:, clip.index("Head")] @ [1.0, 0.0, 0.0]
