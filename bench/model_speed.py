@@ -1,0 +1,145 @@
+"""PedRecNet speed against its bare backbone: forward (inference) and forward+backward samples/s.
+
+Training figures time forward + loss + backward (no optimizer step) on one fixed random batch; PedRecNet uses
+the full PedRecLoss with every label on, the bare backbone the mean of its feature map. Prints JSON with
+pedrecnet_train_sps, backbone_train_sps, ratio (= pedrecnet / backbone, training), pedrecnet_infer_sps and
+backbone_infer_sps.
+
+    .venv/bin/python bench/model_speed.py --backbone resnet18 --batch 8 --size 128x96 --iterations 5 --bf16
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from collections.abc import Callable
+
+import torch
+
+from pedrec.nn.backbones import build_backbone
+from pedrec.nn.config import ModelConfig
+from pedrec.nn.losses import PedRecLoss
+from pedrec.nn.model import PedRecNet, count_parameters
+from pedrec.skeleton import NUM_JOINTS
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        h, w = (int(v) for v in text.lower().split("x"))
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"size must be HxW, e.g. 256x192, got {text!r}") from exc
+    return h, w
+
+
+def full_batch(b: int, device: torch.device) -> dict[str, torch.Tensor]:
+    on = torch.ones(b, NUM_JOINTS, dtype=torch.bool, device=device)
+    flags = torch.ones(b, dtype=torch.bool, device=device)
+    return {
+        "joints_2d": torch.rand(b, NUM_JOINTS, 2, device=device),
+        "joints_2d_valid": on,
+        "joints_3d": torch.rand(b, NUM_JOINTS, 3, device=device),
+        "joints_3d_valid": on,
+        "visibility": (torch.rand(b, NUM_JOINTS, device=device) > 0.5).float(),
+        "visibility_supported": on,
+        "body_orientation": torch.rand(b, 2, device=device),
+        "head_orientation": torch.rand(b, 2, device=device),
+        "has_body_theta": flags,
+        "has_body_phi": flags,
+        "has_head_theta": flags,
+        "has_head_phi": flags,
+    }
+
+
+def samples_per_s(step: Callable[[], None], batch: int, iterations: int, warmup: int, device: torch.device) -> float:
+    def sync() -> None:
+        if device.type == "cuda":
+            torch.cuda.synchronize(device)
+
+    for _ in range(warmup):
+        step()
+    sync()
+    start = time.perf_counter()
+    for _ in range(iterations):
+        step()
+    sync()
+    return batch * iterations / (time.perf_counter() - start)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--backbone", default="resnet50")
+    p.add_argument("--batch", type=int, default=8)
+    p.add_argument("--size", type=parse_size, default=(256, 192), help="HxW (multiples of 32), default 256x192")
+    p.add_argument("--deconv", type=int, default=256, help="deconv channels (256 in the paper)")
+    p.add_argument("--iterations", type=int, default=5)
+    p.add_argument("--warmup", type=int, default=2)
+    p.add_argument("--bf16", action="store_true", help="bf16 autocast")
+    p.add_argument("--no-channels-last", action="store_true", help="keep NCHW (default: channels_last)")
+    p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: leave the default)")
+    p.add_argument("--device", default="cpu", help="cpu or cuda")
+    args = p.parse_args()
+    if args.threads:
+        torch.set_num_threads(args.threads)
+    device = torch.device(args.device)
+    h, w = args.size
+    fmt = torch.contiguous_format if args.no_channels_last else torch.channels_last
+    cfg = ModelConfig(backbone=args.backbone, input_height=h, input_width=w, deconv_channels=args.deconv)
+    torch.manual_seed(0)
+    model = PedRecNet(cfg).to(device, memory_format=fmt).train()
+    backbone = build_backbone(args.backbone).to(device, memory_format=fmt).train()
+    loss_fn = PedRecLoss.from_config(cfg).to(device)
+    images = torch.randn(args.batch, 3, h, w, device=device).to(memory_format=fmt)
+    batch = full_batch(args.batch, device)
+
+    def autocast() -> torch.autocast:
+        return torch.autocast(device.type, dtype=torch.bfloat16, enabled=args.bf16)
+
+    def train_model() -> None:
+        model.zero_grad(set_to_none=True)
+        with autocast():
+            out = model(images)
+        loss_fn(out, batch)[0].backward()
+
+    def train_backbone() -> None:
+        backbone.zero_grad(set_to_none=True)
+        with autocast():
+            f = backbone(images)
+        f.float().mean().backward()
+
+    def infer(module: torch.nn.Module) -> Callable[[], None]:
+        def run() -> None:
+            with torch.no_grad(), autocast():
+                module(images)
+
+        return run
+
+    result: dict[str, object] = {
+        "backbone": args.backbone,
+        "batch": args.batch,
+        "size": f"{h}x{w}",
+        "deconv_channels": args.deconv,
+        "bf16": args.bf16,
+        "channels_last": not args.no_channels_last,
+        "device": str(device) if device.type == "cpu" else torch.cuda.get_device_name(device),
+        "threads": torch.get_num_threads(),
+        "cpu": platform.processor() or platform.machine(),
+        "iterations": args.iterations,
+        "pedrecnet_params": count_parameters(model),
+        "backbone_params": count_parameters(backbone),
+    }
+    result["pedrecnet_train_sps"] = samples_per_s(train_model, args.batch, args.iterations, args.warmup, device)
+    result["backbone_train_sps"] = samples_per_s(train_backbone, args.batch, args.iterations, args.warmup, device)
+    result["ratio"] = result["pedrecnet_train_sps"] / result["backbone_train_sps"]
+    model.eval()
+    backbone.eval()
+    result["pedrecnet_infer_sps"] = samples_per_s(infer(model), args.batch, args.iterations, args.warmup, device)
+    result["backbone_infer_sps"] = samples_per_s(infer(backbone), args.batch, args.iterations, args.warmup, device)
+    for key in ("pedrecnet_train_sps", "backbone_train_sps", "ratio", "pedrecnet_infer_sps", "backbone_infer_sps"):
+        result[key] = round(float(result[key]), 3)
+    print(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    main()
