@@ -2,9 +2,11 @@
 
 Clothing regions are skin, hair, eyes, shirt, trousers and shoes; every visual geom of the body takes
 the material of one region (``part_regions``). Patterns use MuJoCo builtin textures only, so the model
-still serialises to plain MJCF: checks = a checker texture repeated in u and v, stripes = the same
-checker with a near-zero u repeat (one checker column, so only the v alternation shows), noise = a flat
-texture with random marks.
+still serialises to plain MJCF: a 2x2 checker texture or a flat texture with random marks (noise).
+The pattern scale lives in the mesh texture coordinates (``garment_texcoords``; MuJoCo ignores a
+material's texrepeat on meshes with explicit texture coordinates): v follows the rest-pose height in
+metres, so stripes line up across body parts; u runs around each part a whole number of times so the
+seam is invisible; stripes pin u (vstripes pin v) to the middle of one checker column.
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ def _check_rgb(name: str, rgb: RGB) -> None:
 
 @dataclass(frozen=True)
 class Garment:
-    """A piece of clothing: base colour, second colour for patterns, pattern name and repeat count."""
+    """A piece of clothing: base colour, second colour for patterns, pattern name and repeats per metre."""
 
     rgb: RGB
     rgb2: RGB = (1.0, 1.0, 1.0)
@@ -138,7 +140,7 @@ def _jitter(rng: np.random.Generator, rgb: RGB | np.ndarray, amount: float) -> R
 def _garment(rng: np.random.Generator, base: RGB, patterns: tuple[str, ...], weights: tuple[float, ...]) -> Garment:
     pattern = str(rng.choice(patterns, p=np.asarray(weights) / np.sum(weights)))
     h2, s2, v2 = rng.random(), rng.uniform(0.0, 0.8), rng.uniform(0.2, 1.0)
-    repeat = int(rng.integers(2, 9)) if pattern in ("stripes", "vstripes", "checks") else int(rng.integers(1, 4))
+    repeat = int(rng.integers(5, 17)) if pattern in ("stripes", "vstripes", "checks") else int(rng.integers(2, 5))
     return Garment(base, _hsv(h2, s2, v2), pattern, repeat)
 
 
@@ -175,6 +177,23 @@ def sample_appearance(seed: int | np.random.Generator) -> Appearance:
     )
 
 
+def garment_texcoords(garment: Garment, vertices: np.ndarray, around_u: np.ndarray, rest_z: float) -> np.ndarray:
+    """Texture coordinates (N, 2) of a lofted part for a patterned garment.
+
+    vertices are in the part's body frame, around_u is the loft's around coordinate (0..1) and rest_z the
+    body origin's rest-pose height. One texture repeat (a 2x2 checker) spans 1/garment.repeat metres.
+    """
+    v = (np.asarray(vertices)[:, 2] + rest_z) * garment.repeat
+    extent = np.ptp(np.asarray(vertices)[:, :2], axis=0)
+    perimeter = np.pi * 0.5 * float(extent.sum())
+    u = np.asarray(around_u) * max(1, round(perimeter * garment.repeat))
+    if garment.pattern == "stripes":
+        u = np.full_like(u, 0.25)
+    elif garment.pattern == "vstripes":
+        v = np.full_like(v, 0.25)
+    return np.stack([u, v], axis=-1)
+
+
 def add_materials(spec: object, appearance: Appearance) -> dict[str, str]:
     """Add one material (and texture where patterned) per region to an ``mujoco.MjSpec``; region -> name."""
     import mujoco
@@ -194,39 +213,22 @@ def add_materials(spec: object, appearance: Appearance) -> dict[str, str]:
             plain(region, garment.rgb, 0.05, 0.1)
             continue
         tex = f"tex_{region}"
+        common = {"name": tex, "type": mujoco.mjtTexture.mjTEXTURE_2D, "width": 64, "height": 64}
         if garment.pattern == "noise":
             spec.add_texture(  # type: ignore[attr-defined]
-                name=tex,
-                type=mujoco.mjtTexture.mjTEXTURE_2D,
+                **common,
                 builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT,
-                width=64,
-                height=64,
                 rgb1=list(garment.rgb),
                 rgb2=list(garment.rgb),
                 mark=mujoco.mjtMark.mjMARK_RANDOM,
                 random=0.35,
                 markrgb=list(garment.rgb2),
             )
-            repeat = [float(garment.repeat), float(garment.repeat)]
         else:
             spec.add_texture(  # type: ignore[attr-defined]
-                name=tex,
-                type=mujoco.mjtTexture.mjTEXTURE_2D,
-                builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
-                width=64,
-                height=64,
-                rgb1=list(garment.rgb),
-                rgb2=list(garment.rgb2),
+                **common, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, rgb1=list(garment.rgb), rgb2=list(garment.rgb2)
             )
-            n = float(garment.repeat)
-            repeat = {"stripes": [1e-3, n], "vstripes": [n, 1e-3], "checks": [n, n]}[garment.pattern]
-        mat = spec.add_material(
-            name=f"mat_{region}",
-            rgba=[1, 1, 1, 1],
-            specular=0.05,
-            shininess=0.1,  # type: ignore[attr-defined]
-            texrepeat=repeat,
-        )
+        mat = spec.add_material(name=f"mat_{region}", rgba=[1, 1, 1, 1], specular=0.05, shininess=0.1)  # type: ignore[attr-defined]
         mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex
         names[region] = f"mat_{region}"
     return names

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from simgen.humanoid import meshes
-from simgen.humanoid.appearance import Appearance, add_materials, part_regions
+from simgen.humanoid.appearance import Appearance, add_materials, garment_texcoords, part_regions
 from simgen.humanoid.body import BodyParams, Dimensions, dimensions
 from simgen.humanoid.joints import HINGES, ROOT_JOINT_NAME
 
@@ -63,7 +63,7 @@ class _Sizes:
         self.elbow = 0.034 * s * g**0.8
         self.wrist = 0.025 * s * g**0.4
         self.neck = 0.052 * s * g**0.7
-        self.hips = max(0.165 * s * g**1.1, d.hip_half + 0.75 * self.thigh_top)
+        self.hips = max(1.85 * d.hip_half * g**1.1, d.hip_half + 0.75 * self.thigh_top)
         self.pelvis_depth = 0.105 * s * g**1.3
         self.waist = min(0.135 * s * g**1.5, self.hips * 1.05)
         self.waist_depth = 0.095 * s * g**2.2
@@ -193,6 +193,15 @@ def _shoe_meshes(d: Dimensions, sz: _Sizes) -> tuple[meshes.Mesh, meshes.Mesh, f
     return foot, toes, ball
 
 
+def _rest_z(body: object) -> float:
+    """World height of a body's origin in the rest pose (all frames are aligned, so the z offsets add up)."""
+    z = 0.0
+    while body is not None and body.name != "world":  # type: ignore[attr-defined]
+        z += float(body.pos[2])  # type: ignore[attr-defined]
+        body = body.parent  # type: ignore[attr-defined]
+    return z
+
+
 class _Builder:
     def __init__(self, spec: object, body: BodyParams, appearance: Appearance) -> None:
         import mujoco
@@ -209,11 +218,16 @@ class _Builder:
 
     # --- helpers ---
     def mesh_geom(self, b: object, part: str, name: str, mesh: meshes.Mesh, region: str | None = None) -> None:
+        region = region or self.regions[part]
+        tex = mesh.texcoords
+        garment = {"shirt": self.app.shirt, "trousers": self.app.trousers}.get(region)
+        if garment is not None and garment.pattern != "plain":
+            tex = garment_texcoords(garment, mesh.vertices, mesh.texcoords[:, 0], _rest_z(b))
         m = self.spec.add_mesh(name=f"mesh_{name}")
         m.uservert = mesh.vertices.ravel().tolist()
         m.userface = mesh.faces.ravel().tolist()
-        m.usertexcoord = mesh.texcoords.ravel().tolist()
-        self.visual(b, name, self.mj.mjtGeom.mjGEOM_MESH, region or self.regions[part], meshname=f"mesh_{name}")
+        m.usertexcoord = tex.ravel().tolist()
+        self.visual(b, name, self.mj.mjtGeom.mjGEOM_MESH, region, meshname=f"mesh_{name}")
 
     def visual(self, b: object, name: str, gtype: object, region: str, **kw: object) -> None:
         b.add_geom(

@@ -4,8 +4,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from simgen.humanoid.appearance import Appearance, Garment, part_regions, sample_appearance
+from simgen.humanoid.appearance import Appearance, Garment, garment_texcoords, part_regions, sample_appearance
+from simgen.humanoid.body import BodyParams
 from simgen.humanoid.frames import actor_geom_ids
+from simgen.humanoid.meshes import loft
 from simgen.humanoid.mjcf import VISUAL_GROUP, build_model
 
 P = "person/"
@@ -63,9 +65,28 @@ def test_materials_carry_the_appearance_colours_and_textures():
     np.testing.assert_allclose(_material_rgb(model, "vis_left_thigh"), app.trousers.rgb, atol=1e-6)
     shirt_mat = model.geom_matid[model.geom(f"{P}vis_chest").id]
     assert model.mat_texid[shirt_mat, mujoco.mjtTextureRole.mjTEXROLE_RGB] >= 0
-    assert model.mat_texrepeat[shirt_mat][1] == pytest.approx(5.0) and model.mat_texrepeat[shirt_mat][0] < 0.01
+    # stripes: u pinned to one checker column, v = rest height (m) * 5 repeats per metre
+    mesh = model.geom_dataid[model.geom(f"{P}vis_chest").id]
+    adr, num = model.mesh_texcoordadr[mesh], model.mesh_texcoordnum[mesh]
+    uv = model.mesh_texcoord[adr : adr + num]
+    np.testing.assert_allclose(uv[:, 0], 0.25)
+    chest_top = 5.0 * 1.75 * (BodyParams().leg_ratio + BodyParams().torso_ratio)
+    assert uv[:, 1].max() == pytest.approx(chest_top, rel=0.05)
+
     # every visual geom of the actor has a material
     assert np.all(model.geom_matid[actor_geom_ids(model, P, VISUAL_GROUP)] >= 0)
     bald = build_model(appearance=dataclasses.replace(app, hair_style="bald"))
     with pytest.raises(KeyError):
         bald.geom(f"{P}vis_hair")
+
+
+def test_garment_texcoords_tile_a_whole_number_of_times_around():
+    mesh = loft(np.array([(0.0, 0.1, 0.1, 0.0, 0.0), (0.5, 0.1, 0.1, 0.0, 0.0)]), n_around=16)
+    checks = garment_texcoords(
+        Garment((0, 0, 0), pattern="checks", repeat=10), mesh.vertices, mesh.texcoords[:, 0], 1.0
+    )
+    ring = checks[:17]  # the first ring, seam vertex duplicated
+    assert ring[0, 0] == 0.0 and ring[-1, 0] == pytest.approx(round(np.pi * 0.2 * 10))  # perimeter 0.63 m
+    np.testing.assert_allclose(checks[:, 1], (mesh.vertices[:, 2] + 1.0) * 10)
+    vs = garment_texcoords(Garment((0, 0, 0), pattern="vstripes", repeat=10), mesh.vertices, mesh.texcoords[:, 0], 0.0)
+    np.testing.assert_allclose(vs[:, 1], 0.25)

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from pedrec.skeleton import NUM_JOINTS
-from simgen.humanoid.appearance import sample_appearance
-from simgen.humanoid.body import sample_body
+from simgen.humanoid.appearance import Appearance, Garment, sample_appearance
+from simgen.humanoid.body import BodyParams, sample_body
 from simgen.humanoid.frames import actor_geom_ids, pedrec_joints_world
 from simgen.humanoid.mjcf import add_actor, scene_spec
 
@@ -91,3 +91,30 @@ def test_face_shows_from_the_front_and_hair_from_the_back():
     assert counts[0.0]["eyes"] > 0 and counts[0.0]["nose"] > 0
     assert counts[180.0]["eyes"] == 0 and counts[180.0]["nose"] == 0
     assert counts[180.0]["hair"] > counts[0.0]["hair"]
+
+
+def test_striped_shirt_renders_as_stripes():
+    red, white = (0.9, 0.05, 0.05), (1.0, 1.0, 1.0)
+    app = Appearance(shirt=Garment(red, white, "stripes", 10), sleeves="long")
+    spec = scene_spec(floor=False, sky=False)
+    add_actor(spec, BodyParams(), app, prefix=P)
+    spec.worldbody.add_camera(name="cam", pos=[1.2, 0.0, 1.25], xyaxes=[0, 1, 0, 0, 0, 1], fovy=30.0)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    rgb, seg = _render(model, data)
+    chest = [model.geom(f"{P}vis_chest").id, model.geom(f"{P}vis_lumbar").id]
+    on_shirt = (seg[..., 1] == mujoco.mjtObj.mjOBJ_GEOM) & np.isin(seg[..., 0], chest)
+    col = W // 2 + 12  # off the centre line, where the lighting is even
+    rows = np.flatnonzero(on_shirt[:, col])
+    assert len(rows) > 30
+    px = rgb[rows, col].astype(float)
+    whiteish = px[:, 1] > 0.5 * px[:, 0]  # white stripes have green as high as red
+    transitions = int(np.sum(whiteish[1:] != whiteish[:-1]))
+    assert transitions >= 4, transitions
+    # stripes run horizontally: along a row inside the shirt the colour class stays the same
+    r = rows[len(rows) // 2]
+    cols = np.flatnonzero(on_shirt[r, W // 2 - 8 : W // 2 + 9]) + W // 2 - 8
+    row_px = rgb[r, cols].astype(float)
+    classes = row_px[:, 1] > 0.5 * row_px[:, 0]
+    assert classes.all() or not classes.any()
