@@ -19,7 +19,7 @@ from pedrec.skeleton import JOINT_NAMES
 from simgen.cli import main
 from simgen.export.coco import export_coco, keypoint_flags
 
-from .conftest import ACTIONS, HEIGHT, SCENE1_ID, WIDTH
+from .hand_data import ACTIONS, HEIGHT, SCENE1_ID, WIDTH
 
 
 @pytest.fixture(scope="module")
