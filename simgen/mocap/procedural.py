@@ -149,6 +149,12 @@ def _hip_positions(pose: _Pose, heading: np.ndarray, width: float) -> dict[str, 
     return out
 
 
+_BALL = rig.OFFSETS[rig.JOINT_INDEX["LeftToeBase"]]  # ankle -> ball of the foot (ToeBase joint), rest frame
+_BALL_HEIGHT = rig.ANKLE_HEIGHT + _BALL[2]  # ball above the ground when the foot is flat
+_LEAD = 0.4  # share of the stance excursion that the ankle lands ahead of the hip
+_HEEL_OFF = 0.55  # share of stance after which the heel rises (the foot rolls over the ball)
+
+
 def _locomotion(
     t: np.ndarray,
     root_xy: np.ndarray,
@@ -161,49 +167,60 @@ def _locomotion(
     arm_deg: float,
     elbow_extra_deg: float = 0.0,
     lean_extra_deg: float = 0.0,
-) -> tuple[_Pose, dict[str, np.ndarray]]:
-    """Legs, pelvis height, torso and arms for a gait; ``phase`` (radians) advances 2 pi per stride and ``extent``
-    is how far a stance foot travels backwards under the body. Returns the pose and each ankle's world path."""
+    heel_off_deg: float = 0.0,
+    root_cap: float = rig.STANDING_ROOT_HEIGHT,
+) -> _Pose:
+    """Legs, pelvis height, torso and arms of a gait. ``phase`` (radians) advances 2 pi per stride; a stance foot
+    travels ``extent`` metres backwards under the body, for the last 45% of stance rolling over the ball of the foot
+    up to ``heel_off_deg``; swing lifts it by ``lift``. The pelvis is the highest (at most ``root_cap``) that lets
+    both legs reach, which gives the gait's vertical bob."""
     n = t.size
     pose = _Pose(n)
     pose.set("Hips", _rz(heading))
     ch, sh = np.cos(heading), np.sin(heading)
-    rel = {}
+    beta_max = np.deg2rad(heel_off_deg)
+    legs = {}
     for side, off in (("Left", 0.0), ("Right", np.pi)):
         u = np.mod(phase + off, 2 * np.pi) / (2 * np.pi)
         stance = u < duty
-        w = np.where(stance, 0.0, (u - duty) / (1.0 - duty))
-        x = np.where(stance, extent * (0.5 - u / duty), extent * (-0.5 + _smooth(w)))
-        z = np.where(stance, 0.0, lift * np.sin(np.pi * w))
-        rel[side] = (x, z)
-    # highest pelvis that lets both legs reach their targets (the bob of a real gait falls out of this)
+        v = np.where(stance, u / duty, 0.0)  # stance progress
+        w = np.where(stance, 0.0, (u - duty) / (1.0 - duty))  # swing progress
+        fore = np.where(stance, 1.0 - 2.0 * v, -1.0 + 2.0 * _smooth(w))  # +1 front .. -1 back
+        heel = _smooth((v - _HEEL_OFF) / (1 - _HEEL_OFF))
+        beta = beta_max * np.where(stance, heel, 1 - _smooth(w / 0.5))
+        toe = np.where(stance, beta, beta * (1 - _smooth(w / 0.3)))  # toes stay flat on the ground in stance
+        ball_x = _BALL[0] + extent * (_LEAD - 0.5) + 0.5 * extent * fore
+        ball_z = _BALL_HEIGHT + np.where(stance, 0.0, lift * np.sin(np.pi * w))
+        ax = ball_x - (_BALL[0] * np.cos(beta) + _BALL[2] * np.sin(beta))
+        az = ball_z - (-_BALL[0] * np.sin(beta) + _BALL[2] * np.cos(beta))
+        legs[side] = (ax, az, beta, toe, fore)
     reach = 0.998 * (rig.THIGH + rig.SHANK)
-    root_z = np.full(n, rig.STANDING_ROOT_HEIGHT)
-    for x, z in rel.values():
-        root_z = np.minimum(root_z, rig.ANKLE_HEIGHT + z + np.sqrt(reach**2 - x**2) + rig.HIP_DROP)
+    root_z = np.full(n, float(root_cap))
+    for ax, az, *_ in legs.values():
+        root_z = np.minimum(root_z, az + np.sqrt(reach**2 - ax**2) + rig.HIP_DROP)
     pose.root = np.column_stack([root_xy, root_z])
     hips = _hip_positions(pose, heading, st["width"])
-    ankles = {}
     for side, s in (("Left", 1.0), ("Right", -1.0)):
-        x, z = rel[side]
+        ax, az, beta, toe, _ = legs[side]
         base = root_xy + s * st["width"] * np.column_stack([-sh, ch])
-        ankle = np.column_stack([base + x[:, None] * np.column_stack([ch, sh]), rig.ANKLE_HEIGHT + z])
+        ankle = np.column_stack([base + ax[:, None] * np.column_stack([ch, sh]), az])
         _leg_ik(pose, side, hips[side], ankle, heading)
-        ankles[side] = ankle
+        pose.then(f"{side}Foot", _ry(beta))
+        pose.set(f"{side}ToeBase", _ry(-toe))
     # torso: forward lean and counter-rotation of the thorax against the legs; head keeps facing the heading
-    swing_l = rel["Left"][0] / max(extent / 2, 1e-6)  # +1 when the left foot is furthest forward
-    twist = st["twist"] * swing_l * (1 if extent > 0 else 0)
-    pose.set("Spine", _ry(st["lean"] + np.deg2rad(lean_extra_deg)))
+    twist = st["twist"] * legs["Left"][4] * (1 if extent > 0 else 0)
+    lean = st["lean"] + np.deg2rad(lean_extra_deg)
+    pose.set("Spine", _ry(np.full(n, lean)))
     pose.set("Spine1", _rz(twist))
-    pose.set("Neck", _mul(_rz(-twist), _ry(-(st["lean"] + np.deg2rad(lean_extra_deg)) * 0.7)))
+    pose.set("Neck", _mul(_rz(-twist), _ry(np.full(n, -0.7 * lean))))
     pose.set("Head", _ry(st["head_pitch"] + _smooth_noise(t, st["head_noise_seed"], np.deg2rad(3))))
     amp = np.deg2rad(arm_deg) * st["arm"]
     for side, s, other in (("Left", 1.0, "Right"), ("Right", -1.0, "Left")):
-        fwd = rel[other][0] / max(extent / 2, 1e-6)  # the arm swings with the opposite leg
-        pose.set(f"{side}Arm", _mul(_rx(s * st["abduct"]), _ry(-amp * fwd)))
+        fwd = legs[other][4] if extent > 0 else np.zeros(n)  # the arm swings with the opposite leg
+        pose.set(f"{side}Arm", _mul(_rx(np.full(n, s * st["abduct"])), _ry(-amp * fwd)))
         flex = st["elbow"] + np.deg2rad(elbow_extra_deg) + 0.5 * amp * np.clip(fwd, 0, None)
         pose.set(f"{side}ForeArm", _ry(-flex))
-    return pose, ankles
+    return pose
 
 
 def walk(
@@ -259,9 +276,9 @@ def _walk_like(seed, duration, fps, speed, stride_length, arm_swing, style, head
     root_xy = speed * t[:, None] * np.array([np.cos(h), np.sin(h)])
     phase = st["phase"] + 2 * np.pi * speed * t / stride
     arm = (35.0 if run else 20.0) * arm_swing
-    pose, _ = _locomotion(
+    pose = _locomotion(
         t, root_xy, heading, phase, extent, duty, lift, st, arm, elbow_extra_deg=70 if run else 0,
-        lean_extra_deg=6 if run else 0,
+        lean_extra_deg=6 if run else 0, heel_off_deg=45 if run else 35, root_cap=0.955 if run else 0.975,
     )
     name = "run" if run else "walk"
     meta = {"speed": speed, "stride_length": stride, "heading_deg": heading_deg, "seed": seed}
@@ -293,7 +310,9 @@ def walk_circle(
     root_xy = radius * np.column_stack([np.cos(theta), np.sin(theta)])
     heading = theta + sign * np.pi / 2
     phase = st["phase"] + 2 * np.pi * speed * t / stride
-    pose, _ = _locomotion(t, root_xy, heading, phase, extent, duty, lift, st, 20.0 * arm_swing)
+    pose = _locomotion(
+        t, root_xy, heading, phase, extent, duty, lift, st, 20.0 * arm_swing, heel_off_deg=35, root_cap=0.975
+    )
     name = "walk_circle_cw" if clockwise else "walk_circle_ccw"
     meta = {"radius": radius, "speed": speed, "clockwise": clockwise, "seed": seed}
     return pose.clip(fps, "walk_circle", name, meta)
@@ -307,13 +326,13 @@ def turn_in_place(
     st = _style(seed, style)
     heading = np.deg2rad(rate_deg) * t
     phase = st["phase"] + 2 * np.pi * 0.8 * t  # 0.8 strides/s = 1.6 steps/s
-    pose, _ = _locomotion(t, np.zeros((t.size, 2)), heading, phase, 0.0, 0.6, 0.06, st, 0.0)
+    pose = _locomotion(t, np.zeros((t.size, 2)), heading, phase, 0.0, 0.6, 0.06, st, 0.0)
     return pose.clip(fps, "turn", "turn_in_place", {"rate_deg": rate_deg, "seed": seed})
 
 
 def _standing(t: np.ndarray, st: dict[str, float], sway: float = 0.01) -> _Pose:
     """Standing on both feet with a slight weight shift of ``sway`` metres."""
-    pose, _ = _locomotion(t, np.zeros((t.size, 2)), np.zeros(t.size), np.zeros(t.size), 0.0, 0.6, 0.0, st, 0.0)
+    pose = _locomotion(t, np.zeros((t.size, 2)), np.zeros(t.size), np.zeros(t.size), 0.0, 0.6, 0.0, st, 0.0)
     pose.root[:, 1] += _smooth_noise(t, st["head_noise_seed"] + 1, sway, hz=0.2)  # weight shift; legs follow by IK
     hips = _hip_positions(pose, np.zeros(t.size), st["width"])
     for side, s in (("Left", 1.0), ("Right", -1.0)):

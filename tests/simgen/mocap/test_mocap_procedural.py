@@ -73,22 +73,27 @@ def test_walk_speed_direction_and_feet():
     np.testing.assert_allclose(_root_yaw(clip), d, atol=1e-9)
     fk, ends = _fk(clip)
     la, ra = _ankles(clip, fk)
-    # always at least one foot on the ground (walking has double support), none below it
-    np.testing.assert_allclose(np.minimum(la[:, 2], ra[:, 2]), rig.ANKLE_HEIGHT, atol=1e-6)
+    lb, rb = fk.positions[:, clip.index("LeftToeBase")], fk.positions[:, clip.index("RightToeBase")]
+    ball = rig.ANKLE_HEIGHT + rig.OFFSETS[clip.index("LeftToeBase"), 2]
+    # always at least one foot's ball on the ground (walking has double support), nothing below it
+    np.testing.assert_allclose(np.minimum(lb[:, 2], rb[:, 2]), ball, atol=1e-6)
     assert min(la[:, 2].min(), ra[:, 2].min()) > rig.ANKLE_HEIGHT - 1e-6
-    assert max(la[:, 2].max(), ra[:, 2].max()) < rig.ANKLE_HEIGHT + 0.1
+    assert max(la[:, 2].max(), ra[:, 2].max()) < rig.ANKLE_HEIGHT + 0.12
     for e in (ends[clip.index("LeftToeBase")], ends[clip.index("RightToeBase")]):
-        assert e[:, 2].min() > -1e-6
+        assert e[:, 2].min() > ball - 1e-6
     # feet alternate: fore-aft offsets from the root along the heading are in anti-phase
     fwd = np.array([np.cos(d), np.sin(d)])
     xl = (la[:, :2] - clip.root_translation[:, :2]) @ fwd
     xr = (ra[:, :2] - clip.root_translation[:, :2]) @ fwd
     assert np.corrcoef(xl, xr)[0, 1] < -0.8
-    # a stance foot does not slide
-    for a in (la, ra):
-        both = (a[1:, 2] < rig.ANKLE_HEIGHT + 1e-9) & (a[:-1, 2] < rig.ANKLE_HEIGHT + 1e-9)
-        assert both.sum() > 30
-        assert np.abs(np.diff(a[:, :2], axis=0)[both]).max() < 1e-9
+    # a stance foot does not slide; the heel rises before toe-off (the foot rolls over the ball)
+    for b, a in ((lb, la), (rb, ra)):
+        planted = (b[1:, 2] < ball + 1e-9) & (b[:-1, 2] < ball + 1e-9)
+        assert 0.5 < planted.mean() < 0.7
+        assert np.abs(np.diff(b[:, :2], axis=0)[planted]).max() < 1e-9
+        assert a[1:][planted, 2].max() > rig.ANKLE_HEIGHT + 0.04
+    # the pelvis bobs a few centimetres
+    assert 0.03 < np.ptp(clip.root_translation[:, 2]) < 0.08
     # the left arm swings with the right leg
     lw = (fk.positions[:, clip.index("LeftHand"), :2] - clip.root_translation[:, :2]) @ fwd
     assert np.corrcoef(lw, xr)[0, 1] > 0.8
@@ -107,8 +112,8 @@ def test_walk_params_stride_and_arm_swing():
 
     assert swing(a) < 0.01 < 0.3 < swing(b)
     fk = a.forward_kinematics()
-    la = fk.positions[:, a.index("LeftFoot")]
-    lifted = la[:, 2] > rig.ANKLE_HEIGHT + 1e-6
+    lb = fk.positions[:, a.index("LeftToeBase")]
+    lifted = lb[:, 2] > lb[:, 2].min() + 1e-6
     steps = np.count_nonzero(np.diff(lifted.astype(int)) == 1)  # swing phases of the left foot in 4 s
     assert steps == pytest.approx(4.0 * 1.2 / 1.2, abs=1)
     with pytest.raises(ValueError, match="speed"):
@@ -121,8 +126,10 @@ def test_run_has_flight_and_speed():
     np.testing.assert_allclose(vel, 3.5, atol=1e-9)
     fk, _ = _fk(clip)
     la, ra = _ankles(clip, fk)
-    flight = (la[:, 2] > rig.ANKLE_HEIGHT + 0.01) & (ra[:, 2] > rig.ANKLE_HEIGHT + 0.01)
-    assert 0.05 < flight.mean() < 0.5
+    lb, rb = fk.positions[:, clip.index("LeftToeBase")], fk.positions[:, clip.index("RightToeBase")]
+    ground = lb[:, 2].min()
+    flight = (lb[:, 2] > ground + 0.005) & (rb[:, 2] > ground + 0.005)
+    assert 0.1 < flight.mean() < 0.4  # duty factor 0.38: both feet off the ground ~24% of the time
     assert max(la[:, 2].max(), ra[:, 2].max()) > rig.ANKLE_HEIGHT + 0.15
 
 
