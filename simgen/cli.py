@@ -10,6 +10,8 @@ from pedrec.cli_common import run
 SUBCOMMANDS: list[str] = [
     "simgen.commands.validate_cmd",
     "simgen.commands.stats_cmd",
+    "simgen.commands.show_cmd",
+    "simgen.commands.export_cmd",
 ]
 
 
