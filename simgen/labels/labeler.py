@@ -1,0 +1,209 @@
+"""Exact per-person labels of a rendered frame: joints, boxes, visibility, orientations.
+
+The labeler reads joint positions from the humanoid's `pedrec_<joint>` sites, body and head forward
+directions from the humanoid frames, and visibility from the rendered depth and segmentation (see
+simgen.labels.visibility). Everything is converted with pedrec.geometry, the one definition of the
+conventions.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from pedrec.geometry import direction_to_angles, project
+from pedrec.skeleton import JOINT_NAMES, NUM_JOINTS, ROOT_JOINT
+from simgen.labels.raycheck import RayTester, geom_owners
+from simgen.labels.visibility import BACKGROUND, SCENERY, SURFACE_JOINTS, joint_visibility, visible_box
+from simgen.scene.camera import CameraPose
+
+
+@dataclass
+class ActorInfo:
+    """What the labeler needs to know about one actor of a compiled model."""
+
+    track_id: int
+    prefix: str
+    site_ids: np.ndarray  # (26,) site ids of the PedRec joints
+    geom_ids: np.ndarray  # all geoms of the actor
+    adjacent_geoms: list[frozenset[int]]  # per joint: geoms of the site's body, its parent and children
+    surface: np.ndarray  # (26,) bool
+    body_id: int = 0
+    appearance_id: int = 0
+    body_height_mm: float = 0.0
+    root_body: int = -1
+    head_body: int = -1
+    mesh_vertices: list[tuple[int, np.ndarray]] = field(default_factory=list)  # (geom id, local vertices)
+
+
+def actor_info(
+    model: mujoco.MjModel,
+    prefix: str,
+    track_id: int,
+    site_format: str = "{prefix}pedrec_{joint}",
+    visible_groups: tuple[int, ...] = (0, 1, 2),
+    **meta,
+) -> ActorInfo:
+    """Collect site ids and geom sets of the actor whose element names start with `prefix`.
+
+    Only geoms in `visible_groups` (those the renderer draws) count for boxes and adjacency.
+    """
+    site_ids = np.empty(NUM_JOINTS, dtype=np.int64)
+    for j, name in enumerate(JOINT_NAMES):
+        sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, site_format.format(prefix=prefix, joint=name))
+        if sid < 0:
+            raise KeyError(f"model has no site {site_format.format(prefix=prefix, joint=name)!r} for actor {prefix!r}")
+        site_ids[j] = sid
+    root = int(model.site_bodyid[site_ids[ROOT_JOINT]])
+    # The actor's bodies: the subtree under the body that carries the root joint's free joint.
+    while model.body_parentid[root] != 0 and model.body_jntnum[root] == 0:
+        root = int(model.body_parentid[root])
+    bodies = {b for b in range(model.nbody) if _in_subtree(model, b, root)}
+    geom_ids = np.array(
+        [g for g in range(model.ngeom) if model.geom_bodyid[g] in bodies and model.geom_group[g] in visible_groups],
+        dtype=np.int64,
+    )
+    children: dict[int, set[int]] = {b: set() for b in bodies}
+    for b in bodies:
+        if b != root:
+            children[int(model.body_parentid[b])].add(b)
+    body_geoms = {b: {int(g) for g in geom_ids if model.geom_bodyid[g] == b} for b in bodies}
+    adjacent = []
+    for sid in site_ids:
+        b = int(model.site_bodyid[sid])
+        near = {b} | children[b]
+        if b != root:
+            near.add(int(model.body_parentid[b]))
+        adjacent.append(frozenset(g for nb in near if nb in body_geoms for g in body_geoms[nb]))
+    surface = np.array([n in SURFACE_JOINTS for n in JOINT_NAMES])
+    meshes = []
+    for g in geom_ids:
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
+            m = model.geom_dataid[g]
+            adr, num = model.mesh_vertadr[m], model.mesh_vertnum[m]
+            verts = np.asarray(model.mesh_vert[adr : adr + num], dtype=np.float64)
+            step = max(1, len(verts) // 200)  # a subset of the hull is plenty for a box
+            meshes.append((int(g), verts[::step]))
+    return ActorInfo(
+        track_id, prefix, site_ids, geom_ids, adjacent, surface, root_body=root, mesh_vertices=meshes, **meta
+    )
+
+
+def _in_subtree(model: mujoco.MjModel, body: int, root: int) -> bool:
+    while body != 0:
+        if body == root:
+            return True
+        body = int(model.body_parentid[body])
+    return root == 0
+
+
+def owner_maps(model: mujoco.MjModel, seg: np.ndarray, actors: list[ActorInfo]) -> tuple[np.ndarray, np.ndarray]:
+    """Segmentation (H,W,2: object id, object type) -> (owner track id map, geom id map)."""
+    geom_owner = np.append(geom_owners(model, actors), SCENERY)
+    objid, objtype = seg[..., 0], seg[..., 1]
+    is_geom = (objtype == int(mujoco.mjtObj.mjOBJ_GEOM)) & (objid >= 0)
+    geom_map = np.where(is_geom, objid, -1)
+    owner = np.where(is_geom, geom_owner[np.where(is_geom, objid, model.ngeom)], SCENERY)
+    owner = np.where(objid < 0, BACKGROUND, owner)
+    return owner, geom_map
+
+
+def full_box(model: mujoco.MjModel, data: mujoco.MjData, actor: ActorInfo, camera: CameraPose) -> np.ndarray:
+    """Box (x, y, w, h) of the actor's whole projected body (meshes, else geom bounding boxes), unclipped."""
+    pts = []
+    for g, verts in actor.mesh_vertices:
+        pts.append(data.geom_xpos[g] + verts @ data.geom_xmat[g].reshape(3, 3).T)
+    others = [g for g in actor.geom_ids if g not in {m for m, _ in actor.mesh_vertices}]
+    for g in others:
+        c, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        corners = c + half * np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        pts.append(data.geom_xpos[g] + corners @ data.geom_xmat[g].reshape(3, 3).T)
+    cam = camera.world_to_cam_mm(np.concatenate(pts))
+    cam = cam[cam[:, 2] > 1.0]
+    if len(cam) == 0:
+        return np.zeros(4, np.float32)
+    uv = project(cam, camera.K)
+    lo, hi = uv.min(axis=0), uv.max(axis=0)
+    return np.array([lo[0], lo[1], hi[0] - lo[0], hi[1] - lo[1]], np.float32)
+
+
+@dataclass(frozen=True)
+class LabelSettings:
+    min_visible_pixels: int = 40
+    min_visible_joints: int = 4
+
+
+def label_actor(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    actor: ActorInfo,
+    camera: CameraPose,
+    body_forward_world: np.ndarray,
+    head_forward_world: np.ndarray,
+    owner: np.ndarray,
+    geom_map: np.ndarray,
+    depth: np.ndarray,
+    settings: LabelSettings = LabelSettings(),
+    rays: RayTester | None = None,
+    diagnostics: dict | None = None,
+) -> dict | None:
+    """All person fields of one actor in one frame, or None when the actor is not usefully in view.
+
+    `rays` settles the visibility of joints on silhouette edges exactly (see simgen.labels.visibility);
+    `diagnostics`, if given, receives the per-joint `edge` mask of those joints.
+    """
+    sites = data.site_xpos[actor.site_ids]
+    joints_cam = camera.world_to_cam_mm(sites)
+    if joints_cam[ROOT_JOINT, 2] <= 100.0:
+        return None
+    uv = project(joints_cam, camera.K)
+    resolve = None
+    if rays is not None:
+
+        def resolve(j: int) -> tuple[bool, bool]:
+            return rays.classify(
+                sites[j], joints_cam[j, 2] / 1000.0, bool(actor.surface[j]), actor.track_id, actor.adjacent_geoms[j]
+            )
+
+    vis = joint_visibility(
+        uv,
+        joints_cam[:, 2] / 1000.0,
+        owner,
+        geom_map,
+        depth,
+        actor.track_id,
+        actor.surface,
+        actor.adjacent_geoms,
+        resolve,
+    )
+    if diagnostics is not None:
+        diagnostics["edge"] = vis.ambiguous
+    box, pixels = visible_box(owner, actor.track_id)
+    if pixels < settings.min_visible_pixels or int(vis.in_frame.sum()) < settings.min_visible_joints:
+        return None
+    body_dir = camera.direction_to_cam(body_forward_world)
+    head_dir = camera.direction_to_cam(head_forward_world)
+    body_dir /= np.linalg.norm(body_dir)
+    head_dir /= np.linalg.norm(head_dir)
+    return {
+        "track_id": actor.track_id,
+        "bbox": box,
+        "bbox_full": full_box(model, data, actor, camera),
+        "joints_2d": uv,
+        "joints_3d_cam": joints_cam,
+        "joints_3d": joints_cam - joints_cam[ROOT_JOINT],
+        "joint_in_frame": vis.in_frame,
+        "joint_occluded": vis.occluded,
+        "joint_self_occluded": vis.self_occluded,
+        "joint_supported": np.ones(NUM_JOINTS, bool),
+        "body_dir": body_dir,
+        "head_dir": head_dir,
+        "body_orientation": direction_to_angles(body_dir),
+        "head_orientation": direction_to_angles(head_dir),
+        "env_position": joints_cam[ROOT_JOINT],
+        "body_id": actor.body_id,
+        "appearance_id": actor.appearance_id,
+        "body_height": actor.body_height_mm,
+    }

@@ -1,0 +1,63 @@
+"""Exact per-joint occlusion with mujoco.mj_ray: settles joints on silhouette edges for the labeller, and
+serves as the independent cross-check of the depth/segmentation labels in the tests."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from pedrec.geometry import project
+from simgen.labels.visibility import BACKGROUND, SCENERY, JointVisibility, classify_joint
+from simgen.scene.camera import CameraPose
+
+#: The geom groups the renderer draws (MuJoCo's default: 0-2); the humanoid's collision geoms sit in 3.
+DRAWN_GROUPS = np.array([1, 1, 1, 0, 0, 0], dtype=np.uint8)
+
+
+class RayTester:
+    """Casts rays from the camera centre through joint sites and classifies the first drawn surface hit."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, camera: CameraPose, geom_owner: np.ndarray):
+        self.model, self.data, self.camera = model, data, camera
+        self.geom_owner = geom_owner  # (ngeom,) track id per geom, SCENERY for the rest
+        self.forward = -camera.xmat[:, 2]
+        self._geomid = np.zeros(1, dtype=np.int32)
+
+    def classify(
+        self, site_pos: np.ndarray, joint_depth_m: float, surface: bool, track_id: int, adjacent: frozenset[int]
+    ) -> tuple[bool, bool]:
+        vec = np.asarray(site_pos, dtype=np.float64) - self.camera.position
+        unit = vec / np.linalg.norm(vec)
+        hit = mujoco.mj_ray(self.model, self.data, self.camera.position, unit, DRAWN_GROUPS, 1, -1, self._geomid)
+        if hit < 0:
+            return classify_joint(joint_depth_m, surface, BACKGROUND, -1, np.inf, track_id, adjacent)
+        g = int(self._geomid[0])
+        return classify_joint(
+            joint_depth_m, surface, int(self.geom_owner[g]), g, hit * float(unit @ self.forward), track_id, adjacent
+        )
+
+
+def geom_owners(model: mujoco.MjModel, actors: list) -> np.ndarray:
+    owner = np.full(model.ngeom, SCENERY, dtype=np.int64)
+    for a in actors:
+        owner[a.geom_ids] = a.track_id
+    return owner
+
+
+def ray_visibility(
+    model: mujoco.MjModel, data: mujoco.MjData, actor, actors: list, camera: CameraPose
+) -> JointVisibility:
+    """Visibility of `actor`'s joints from rays alone (every joint, not only those on edges)."""
+    tester = RayTester(model, data, camera, geom_owners(model, actors))
+    sites = data.site_xpos[actor.site_ids]
+    cam = camera.world_to_cam_mm(sites)
+    uv = project(cam, camera.K)
+    W, H = camera.width, camera.height
+    in_frame = (cam[:, 2] > 0) & (uv[:, 0] >= 0) & (uv[:, 0] < W) & (uv[:, 1] >= 0) & (uv[:, 1] < H)
+    occ = np.zeros(len(sites), bool)
+    self_occ = np.zeros(len(sites), bool)
+    for j in np.flatnonzero(in_frame):
+        occ[j], self_occ[j] = tester.classify(
+            sites[j], cam[j, 2] / 1000.0, bool(actor.surface[j]), actor.track_id, actor.adjacent_geoms[j]
+        )
+    return JointVisibility(in_frame, occ, self_occ, np.zeros(len(sites), bool))

@@ -1,0 +1,73 @@
+"""Camera sensor effects applied to rendered frames: background photos, exposure, blur, noise.
+
+JPEG compression (the last artefact) happens when the frame is encoded into the shard.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+
+@dataclass(frozen=True)
+class SensorEffects:
+    noise_std: float = 0.0  # Gaussian noise, 8-bit units
+    blur_sigma: float = 0.0  # Gaussian blur sigma in px (0 = none)
+    exposure: float = 1.0  # gain
+    jpeg_quality: int = 90
+    seed: int = 0
+
+
+def sample_sensor(
+    rng: np.random.Generator,
+    noise_std: tuple[float, float],
+    blur_share: float,
+    blur_sigma: tuple[float, float],
+    exposure: tuple[float, float],
+    jpeg_quality: tuple[int, int],
+) -> SensorEffects:
+    """Draw the effects of one frame."""
+    blur = float(rng.uniform(*blur_sigma)) if rng.random() < blur_share else 0.0
+    return SensorEffects(
+        noise_std=float(rng.uniform(*noise_std)),
+        blur_sigma=blur,
+        exposure=float(rng.uniform(*exposure)),
+        jpeg_quality=int(rng.integers(jpeg_quality[0], jpeg_quality[1] + 1)),
+        seed=int(rng.integers(0, 2**31)),
+    )
+
+
+def fit_background(photo: np.ndarray, width: int, height: int, rng: np.random.Generator) -> np.ndarray:
+    """A random crop of `photo` covering the frame's aspect ratio, resized to width x height."""
+    h, w = photo.shape[:2]
+    target = width / height
+    if w / h > target:
+        cw, ch = int(h * target), h
+    else:
+        cw, ch = w, int(w / target)
+    scale = rng.uniform(0.7, 1.0)
+    cw, ch = max(8, int(cw * scale)), max(8, int(ch * scale))
+    x0 = int(rng.integers(0, w - cw + 1))
+    y0 = int(rng.integers(0, h - ch + 1))
+    crop = photo[y0 : y0 + ch, x0 : x0 + cw]
+    return cv2.resize(crop, (width, height), interpolation=cv2.INTER_AREA)
+
+
+def apply_sensor(
+    rgb: np.ndarray, fx: SensorEffects, background: np.ndarray | None = None, background_mask: np.ndarray | None = None
+) -> np.ndarray:
+    """Composite the background photo where `background_mask` is set, then exposure, blur and noise."""
+    img = rgb.astype(np.float32)
+    if background is not None and background_mask is not None:
+        mask = background_mask.astype(np.float32)
+        mask = cv2.GaussianBlur(mask, (3, 3), 0.6)[..., None]  # soften the composite edge
+        img = img * (1 - mask) + background.astype(np.float32) * mask
+    if fx.exposure != 1.0:
+        img *= fx.exposure
+    if fx.blur_sigma > 0:
+        img = cv2.GaussianBlur(img, (0, 0), fx.blur_sigma)
+    if fx.noise_std > 0:
+        img += np.random.default_rng(fx.seed).normal(0, fx.noise_std, img.shape).astype(np.float32)
+    return np.clip(img + 0.5, 0, 255).astype(np.uint8)

@@ -1,0 +1,348 @@
+"""Scenario planners: (config, seed, shard, episode) -> EpisodePlan, deterministically.
+
+rom     range-of-motion and gesture clips on varied bodies, cameras all around at varied heights/distances
+circle  actors walking clockwise and counter-clockwise on circles at uniform speed, car-height static
+        cameras at 2-26 m: uniform body-phi coverage (SIM-Circle)
+c01     a street with parked cars, poles and other props, pedestrians doing labelled actions, and a camera
+        on a car driving along the street (SIM-C01-style validation)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from pedrec.dataset.imageio import read_image_file
+from simgen.episode import ActorPlan, EpisodePlan
+from simgen.humanoid.appearance import sample_appearance
+from simgen.humanoid.body import BodyParams, sample_body
+from simgen.mocap.clip import Clip
+from simgen.mocap.procedural import MOTIONS
+from simgen.render.sensor import fit_background, sample_sensor
+from simgen.scene.actors import add_head_motion, find_clips, load_clip, place, retarget_frames
+from simgen.scene.camera import CameraPose, look_at
+from simgen.scene.scenario import ScenarioConfig
+from simgen.scene.world import EnvironmentParams, sample_environment, sample_props
+
+#: Action labels of all scenarios (the manifest's table; persons/action indexes it).
+ACTIONS: tuple[str, ...] = (
+    "walk",
+    "run",
+    "walk_circle",
+    "turn",
+    "stand",
+    "look_around",
+    "hitchhike",
+    "wave",
+    "rom",
+    "cross",
+    "mocap",
+)
+IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png")
+HIP_HEIGHT_SHARE = 0.53  # hip joint height as a share of body height, for aiming cameras
+
+
+def episode_rng(seed: int, shard: int, episode: int) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence([int(seed), int(shard), int(episode)]))
+
+
+def plan_episode(cfg: ScenarioConfig, seed: int, shard: int, episode: int) -> EpisodePlan:
+    """The deterministic plan of one episode of a scenario."""
+    rng = episode_rng(seed, shard, episode)
+    scene_id = shard * cfg.episodes_per_shard + episode
+    planner = PLANNERS[cfg.kind]
+    plan = planner(cfg, rng, scene_id)
+    T = cfg.frames_per_episode
+    s = cfg.sensor
+    plan.sensor = [
+        sample_sensor(rng, s.noise_std, s.blur_share, s.blur_sigma_px, s.exposure, cfg.render.jpeg_quality)
+        for _ in range(T)
+    ]
+    plan.frame_indices = [t * cfg.frame_stride for t in range(T)]
+    plan.backgrounds = _backgrounds(cfg, rng, T)
+    return plan
+
+
+# --- shared pieces ----------------------------------------------------------------------------
+
+
+def _body(cfg: ScenarioConfig, rng: np.random.Generator) -> tuple[BodyParams, int, object, int]:
+    bseed = int(rng.integers(cfg.actors.body_seeds[0], cfg.actors.body_seeds[1] + 1))
+    aseed = int(rng.integers(cfg.actors.appearance_seeds[0], cfg.actors.appearance_seeds[1] + 1))
+    return sample_body(bseed), bseed, sample_appearance(aseed), aseed
+
+
+def _clip_frames(cfg: ScenarioConfig, clip: Clip, rng: np.random.Generator) -> np.ndarray:
+    """Clip frame indices of the rendered frames: a random window, looping short clips."""
+    n = cfg.frames_per_episode
+    span = (n - 1) * cfg.frame_stride + 1
+    start = int(rng.integers(0, max(1, clip.num_frames - span + 1)))
+    return np.minimum(start + cfg.frame_stride * np.arange(n), clip.num_frames - 1)
+
+
+def _duration(cfg: ScenarioConfig) -> float:
+    return (cfg.frames_per_episode * cfg.frame_stride + 2) / cfg.fps
+
+
+def _clip_files(cfg: ScenarioConfig) -> list[Path]:
+    return find_clips(cfg.actors.clips) if cfg.actors.clips else []
+
+
+def _procedural(name: str, cfg: ScenarioConfig, rng: np.random.Generator, **params) -> Clip:
+    if name not in MOTIONS:
+        raise ValueError(f"actors.motions: unknown built-in motion {name!r}; known: {', '.join(MOTIONS)}")
+    seed = int(rng.integers(0, 2**31))
+    return MOTIONS[name](seed=seed, duration=max(_duration(cfg), 1.0), fps=cfg.fps, **params)
+
+
+def _motion_clip(
+    cfg: ScenarioConfig, rng: np.random.Generator, names: list[str], clips: list[Path], **params
+) -> tuple[Clip, str]:
+    """A clip for one actor: a mocap file (share `clip_share`) or a built-in motion; returns (clip, action)."""
+    if clips and rng.random() < cfg.actors.clip_share:
+        path = clips[int(rng.integers(0, len(clips)))]
+        return load_clip(str(path), cfg.fps), "mocap"
+    name = names[int(rng.integers(0, len(names)))]
+    clip = _procedural(name, cfg, rng, **params.get(name, {}))
+    return clip, _action_of(clip, name)
+
+
+def _action_of(clip: Clip, name: str) -> str:
+    action = getattr(clip, "action", "") or name
+    if action in ACTIONS:
+        return action
+    return {"walk_circle_cw": "walk_circle", "walk_circle_ccw": "walk_circle", "turn_in_place": "turn"}.get(
+        name, "mocap"
+    )
+
+
+def _trajectory(
+    cfg: ScenarioConfig, rng: np.random.Generator, clip: Clip, body: BodyParams, look_around: bool
+) -> np.ndarray:
+    frames = _clip_frames(cfg, clip, rng)
+    qpos = retarget_frames(clip, body, frames)
+    if look_around:
+        times = frames / clip.fps
+        qpos = add_head_motion(qpos, rng, times, limits=body.joint_limits)
+    return qpos
+
+
+def _recentre(qpos: np.ndarray) -> np.ndarray:
+    """Move a trajectory so that its first root position is above the origin (keeps the height)."""
+    q = qpos.copy()
+    q[:, :2] -= q[0, :2]
+    return q
+
+
+def _camera(
+    position: np.ndarray,
+    target: np.ndarray,
+    fovy: float,
+    cfg: ScenarioConfig,
+    yaw_off: float = 0.0,
+    pitch_off: float = 0.0,
+) -> CameraPose:
+    fwd = np.asarray(target, float) - position
+    yaw = np.arctan2(fwd[1], fwd[0]) + np.radians(yaw_off)
+    horiz = np.hypot(fwd[0], fwd[1])
+    pitch = np.arctan2(fwd[2], horiz) + np.radians(pitch_off)
+    direction = np.array([np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw), np.sin(pitch)])
+    return CameraPose(
+        np.asarray(position, float), look_at(position, position + direction), fovy, cfg.render.width, cfg.render.height
+    )
+
+
+def _backgrounds(cfg: ScenarioConfig, rng: np.random.Generator, T: int) -> list[np.ndarray | None]:
+    folder = cfg.environment.backgrounds_dir
+    if not folder:
+        return []
+    path = Path(folder).expanduser()
+    if not path.is_dir():
+        raise FileNotFoundError(f"environment.backgrounds_dir: folder not found: {path}")
+    files = sorted(f for f in path.rglob("*") if f.suffix.lower() in IMAGE_SUFFIXES)
+    if not files:
+        raise FileNotFoundError(f"environment.backgrounds_dir: no .jpg/.png images in {path}")
+    if rng.random() >= cfg.environment.background_share:
+        return []
+    photo = read_image_file(str(files[int(rng.integers(0, len(files)))]))
+    bg = fit_background(photo, cfg.render.width, cfg.render.height, rng)
+    return [bg] * T
+
+
+def _count(cfg: ScenarioConfig, rng: np.random.Generator) -> int:
+    return int(rng.integers(cfg.actors.count[0], cfg.actors.count[1] + 1))
+
+
+def _u(rng: np.random.Generator, r: tuple[float, float]) -> float:
+    return float(rng.uniform(r[0], r[1]))
+
+
+# --- circle -----------------------------------------------------------------------------------
+
+
+def plan_circle(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> EpisodePlan:
+    a = cfg.actors
+    n = max(1, _count(cfg, rng))
+    r0 = _u(rng, a.circle_radius_m)
+    actors = []
+    for k in range(n):
+        radius = r0 + k * a.spacing_m
+        clockwise = bool(rng.random() < 0.5)
+        body, bseed, app, aseed = _body(cfg, rng)
+        clip = _procedural(
+            "walk_circle_cw" if clockwise else "walk_circle_ccw",
+            cfg,
+            rng,
+            radius=radius,
+            speed=_u(rng, a.speed_mps),
+            start_angle_deg=float(rng.uniform(0, 360)),
+        )
+        qpos = _trajectory(cfg, rng, clip, body, bool(rng.random() < a.look_around_share))
+        T = cfg.frames_per_episode
+        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, ["walk_circle"] * T, bseed, aseed))
+    r_max = r0 + (n - 1) * a.spacing_m
+    env = sample_environment(
+        rng,
+        cfg.environment.layout,
+        props=cfg.environment.props,
+        street_length=cfg.environment.street_length_m,
+        keep_clear=[(0.0, 0.0, r_max + 1.0)],
+        shadows=cfg.environment.shadows,
+    )
+    lo = max(cfg.camera.distance_m[0], r_max + 1.5)
+    dist = float(rng.uniform(lo, max(lo, cfg.camera.distance_m[1])))
+    azim = rng.uniform(0, 2 * np.pi)
+    height = _u(rng, cfg.camera.height_m)
+    pos = np.array([dist * np.cos(azim), dist * np.sin(azim), height])
+    target = np.array([0.0, 0.0, 0.9])
+    cam = _camera(
+        pos,
+        target,
+        _u(rng, cfg.camera.fovy_deg),
+        cfg,
+        _u(rng, cfg.camera.yaw_offset_deg) * 0.3,
+        _u(rng, cfg.camera.pitch_deg),
+    )
+    return EpisodePlan(scene_id, env, actors, [cam] * cfg.frames_per_episode, [])
+
+
+# --- rom --------------------------------------------------------------------------------------
+
+
+def plan_rom(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> EpisodePlan:
+    n = max(1, _count(cfg, rng))
+    clips = _clip_files(cfg)
+    actors = []
+    positions = []
+    for k in range(n):
+        body, bseed, app, aseed = _body(cfg, rng)
+        clip, action = _motion_clip(cfg, rng, cfg.actors.motions, clips)
+        qpos = _recentre(_trajectory(cfg, rng, clip, body, bool(rng.random() < cfg.actors.look_around_share)))
+        offset = np.array([k * cfg.actors.spacing_m * 1.5, float(rng.uniform(-0.5, 0.5)), 0.0])
+        qpos = place(qpos, float(rng.uniform(0, 360)), offset)
+        positions.append(offset)
+        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, [action] * cfg.frames_per_episode, bseed, aseed))
+    centre = np.mean(positions, axis=0)
+    env = sample_environment(
+        rng,
+        cfg.environment.layout,
+        props=cfg.environment.props,
+        street_length=cfg.environment.street_length_m,
+        keep_clear=[(centre[0], centre[1], 3.0)],
+        shadows=cfg.environment.shadows,
+    )
+    cams = []
+    fovy = _u(rng, cfg.camera.fovy_deg)
+    for t in range(cfg.frames_per_episode):
+        # Cameras all around the actors, a new viewpoint per frame: heights and distances vary.
+        k = int(rng.integers(0, n))
+        hip = actors[k].qpos[t, :3]
+        azim = rng.uniform(0, 2 * np.pi)
+        dist = _u(rng, cfg.camera.distance_m)
+        height = _u(rng, cfg.camera.height_m)
+        pos = np.array([hip[0] + dist * np.cos(azim), hip[1] + dist * np.sin(azim), height])
+        target = np.array([hip[0], hip[1], hip[2] * 0.9])
+        cams.append(
+            _camera(pos, target, fovy, cfg, _u(rng, cfg.camera.yaw_offset_deg) * 0.5, _u(rng, cfg.camera.pitch_deg))
+        )
+    return EpisodePlan(scene_id, env, actors, cams, [])
+
+
+# --- c01 --------------------------------------------------------------------------------------
+
+C01_PLACEMENT = {
+    # action -> (where, heading): sidewalk walkers go along the street, crossers across it
+    "walk": ("sidewalk", "along"),
+    "run": ("sidewalk", "along"),
+    "cross": ("road", "across"),
+    "look_around": ("sidewalk", "any"),
+    "stand": ("sidewalk", "any"),
+    "hitchhike": ("kerb", "road"),
+    "wave": ("sidewalk", "road"),
+    "turn_in_place": ("sidewalk", "any"),
+}
+
+
+def plan_c01(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> EpisodePlan:
+    env: EnvironmentParams = sample_environment(rng, "street", props={}, shadows=cfg.environment.shadows)
+    T = cfg.frames_per_episode
+    duration = (T - 1) * cfg.frame_stride / cfg.fps
+    speed = _u(rng, cfg.camera.speed_mps)
+    lane_y = -env.road_width / 4 if rng.random() < 0.5 else env.road_width / 4
+    direction = 1.0 if lane_y < 0 else -1.0  # drive on the right
+    x0 = -direction * (speed * duration) / 2
+    height = _u(rng, cfg.camera.height_m)
+    fovy = _u(rng, cfg.camera.fovy_deg)
+    yaw_off = _u(rng, cfg.camera.yaw_offset_deg)
+    pitch_off = _u(rng, cfg.camera.pitch_deg)
+    cams = []
+    for t in range(T):
+        x = x0 + direction * speed * t * cfg.frame_stride / cfg.fps
+        pos = np.array([x, lane_y, height])
+        cams.append(_camera(pos, pos + np.array([direction * 10.0, 0.0, -0.3]), fovy, cfg, yaw_off, pitch_off))
+    # Pedestrians ahead of the car, spread over the distance range.
+    n = max(1, _count(cfg, rng))
+    clips = _clip_files(cfg)
+    half = env.road_width / 2
+    actors, clear = [], []
+    for k in range(n):
+        body, bseed, app, aseed = _body(cfg, rng)
+        clip, action = _motion_clip(cfg, rng, cfg.actors.motions, clips)
+        name = action if action in C01_PLACEMENT else "walk"
+        where, heading = C01_PLACEMENT.get(clip.name, C01_PLACEMENT.get(name, ("sidewalk", "any")))
+        ahead = _u(rng, cfg.camera.distance_m)
+        x = x0 + direction * (ahead + speed * duration * float(rng.uniform(0, 1)))
+        side = 1.0 if rng.random() < 0.5 else -1.0
+        if where == "road":
+            y = side * float(rng.uniform(0.5, half + env.sidewalk_width * 0.5))
+            yaw = -side * 90.0 + float(rng.normal(0, 10))
+            action = "cross"
+        elif where == "kerb":
+            y = side * (half + 0.4)
+            yaw = -side * 90.0 + float(rng.normal(0, 20))
+        else:
+            y = side * (half + float(rng.uniform(0.5, env.sidewalk_width - 0.4)))
+            yaw = {
+                "along": float(rng.choice([0.0, 180.0]) + rng.normal(0, 5)),
+                "road": -side * 90.0 + float(rng.normal(0, 25)),
+            }.get(heading, float(rng.uniform(0, 360)))
+        qpos = _trajectory(cfg, rng, clip, body, bool(rng.random() < cfg.actors.look_around_share))
+        qpos = place(_recentre(qpos), yaw, np.array([x, y, 0.0]))
+        qpos[:, 2] += np.array([env.ground_height(float(px), float(py)) for px, py in qpos[:, :2]])
+        clear.append((x, y, 1.0))
+        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, [action] * T, bseed, aseed))
+    # Props along the street, clear of pedestrians and of the car's lane.
+    props = dict(cfg.environment.props) or {"car": 6, "pole": 5, "bin": 2, "tree": 3, "hydrant": 1}
+    lane = [(c.position[0], c.position[1], 2.5) for c in cams[::2]]
+    length = max(cfg.environment.street_length_m, 2 * (abs(x0) + cfg.camera.distance_m[1] + speed * duration))
+    env.props = sample_props(rng, env, props, length, clear + lane)
+    return EpisodePlan(scene_id, env, actors, cams, [])
+
+
+PLANNERS: dict[str, Callable[[ScenarioConfig, np.random.Generator, int], EpisodePlan]] = {
+    "rom": plan_rom,
+    "circle": plan_circle,
+    "c01": plan_c01,
+}

@@ -1,0 +1,1 @@
+"""Scenes: scenario configs, the world (ground, sky, props), cameras and actors."""

@@ -1,0 +1,120 @@
+"""Actors of an episode: a body, an appearance and a motion retargeted onto the body, placed in the world."""
+
+from __future__ import annotations
+
+import functools
+import os
+from pathlib import Path
+
+import numpy as np
+
+from simgen.humanoid.body import BodyParams
+from simgen.humanoid.joints import HINGE_NAMES
+from simgen.mocap.clip import Clip
+
+CLIP_SUFFIXES = (".bvh", ".amc")
+
+
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    w1, x1, y1, z1 = np.moveaxis(a, -1, 0)
+    w2, x2, y2, z2 = np.moveaxis(b, -1, 0)
+    return np.stack(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ],
+        axis=-1,
+    )
+
+
+def place(qpos: np.ndarray, yaw_deg: float, offset: np.ndarray) -> np.ndarray:
+    """Rotate a trajectory (T, ACTOR_NQ) about world z by `yaw_deg` and then translate it by `offset` (m)."""
+    q = np.array(qpos, dtype=np.float64, copy=True)
+    a = np.radians(yaw_deg)
+    c, s = np.cos(a), np.sin(a)
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    q[:, :3] = q[:, :3] @ R.T + np.asarray(offset, dtype=np.float64)
+    qz = np.array([np.cos(a / 2), 0.0, 0.0, np.sin(a / 2)])
+    q[:, 3:7] = _quat_mul(np.broadcast_to(qz, q[:, 3:7].shape), q[:, 3:7])
+    return q
+
+
+def find_clips(paths: list[str]) -> list[Path]:
+    """Clip files named in `paths` (files, or folders searched recursively), sorted for determinism."""
+    out: list[Path] = []
+    for p in paths:
+        path = Path(os.path.expanduser(p))
+        if path.is_dir():
+            out += sorted(f for f in path.rglob("*") if f.suffix.lower() in CLIP_SUFFIXES)
+        elif path.is_file():
+            if path.suffix.lower() not in CLIP_SUFFIXES:
+                raise ValueError(f"{path}: not a BVH or AMC clip")
+            out.append(path)
+        else:
+            raise FileNotFoundError(f"clip path not found: {path}")
+    return out
+
+
+@functools.lru_cache(maxsize=32)
+def load_clip(path: str, fps: float) -> Clip:
+    """Read a BVH or ASF/AMC clip (the .asf beside an .amc: same stem prefix or the only one) at `fps`."""
+    p = Path(path)
+    if p.suffix.lower() == ".bvh":
+        from simgen.mocap.bvh import read_bvh
+
+        clip = read_bvh(p)
+    else:
+        from simgen.mocap.amc import read_amc
+
+        subject = p.stem.split("_")[0]
+        asf = p.with_name(f"{subject}.asf")
+        if not asf.is_file():
+            candidates = sorted(p.parent.glob("*.asf"))
+            if len(candidates) != 1:
+                raise FileNotFoundError(f"{p}: no matching .asf skeleton file ({asf.name}) beside it")
+            asf = candidates[0]
+        clip = read_amc(p, asf)
+    return clip.resample(fps) if abs(clip.fps - fps) > 1e-6 else clip
+
+
+def retarget_frames(clip: Clip, body: BodyParams, frames: np.ndarray) -> np.ndarray:
+    """qpos (T, ACTOR_NQ) of `body` following `clip` at the given clip frame indices (clip world, z up)."""
+    from simgen.retarget import retarget_clip
+
+    return retarget_clip(clip.to_z_up() if clip.up_axis != "z" else clip, body, rig="auto", frames=frames).qpos
+
+
+def add_head_motion(
+    qpos: np.ndarray,
+    rng: np.random.Generator,
+    times: np.ndarray,
+    yaw_deg: float = 60.0,
+    pitch_down_deg: float = 40.0,
+    pitch_up_deg: float = 25.0,
+    limits: dict[str, tuple[float, float]] | None = None,
+) -> np.ndarray:
+    """Overlay looking around on a trajectory: smooth head yaw (checking traffic) and pitch (phone, sky).
+
+    Keeps the body motion; only the neck and head hinges change, within their limits (degrees)."""
+    q = np.array(qpos, copy=True)
+    duration = max(float(times[-1] - times[0]), 1e-3)
+    keys = np.linspace(times[0], times[-1], max(2, int(duration / 1.2) + 2))
+    yaw = rng.uniform(-yaw_deg, yaw_deg, keys.size)
+    pitch = rng.uniform(-pitch_up_deg, pitch_down_deg, keys.size)  # positive flexes forward (looks down)
+    yaw_t = np.radians(np.interp(times, keys, yaw))
+    pitch_t = np.radians(np.interp(times, keys, pitch))
+    for name, value, share in (
+        ("head_rot", yaw_t, 0.3),
+        ("neck_rot", yaw_t, 0.7),
+        ("head_flex", pitch_t, 0.5),
+        ("neck_flex", pitch_t, 0.5),
+    ):
+        k = 7 + HINGE_NAMES.index(name)
+        new = q[:, k] + share * value
+        if limits and name in limits:
+            lo, hi = np.radians(limits[name])
+            new = np.clip(new, lo, hi)
+        q[:, k] = new
+    return q

@@ -1,0 +1,149 @@
+"""Scenario configuration: the typed schema of scenes/*.yaml (every value overridable with --set).
+
+Ranges are written as [low, high] pairs and sampled uniformly per episode (or per frame where noted).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from pedrec.config import load_config
+
+SCENES_DIR = Path(__file__).resolve().parents[2] / "scenes"
+Range = tuple[float, float]
+IntRange = tuple[int, int]
+
+
+def _check_range(name: str, r: tuple, lo: float | None = None, hi: float | None = None) -> None:
+    if r[0] > r[1]:
+        raise ValueError(f"{name}: low {r[0]} is above high {r[1]}")
+    if lo is not None and r[0] < lo:
+        raise ValueError(f"{name}: {r[0]} is below the minimum {lo}")
+    if hi is not None and r[1] > hi:
+        raise ValueError(f"{name}: {r[1]} is above the maximum {hi}")
+
+
+@dataclass
+class RenderConfig:
+    width: int = field(default=480, metadata={"min": 32, "max": 4096})
+    height: int = field(default=360, metadata={"min": 32, "max": 4096})
+    msaa_samples: int = field(default=0, metadata={"min": 0, "max": 16})
+    shadow_size: int = field(default=1024, metadata={"min": 0, "max": 8192})
+    image_format: Literal["jpg", "png"] = "jpg"
+    jpeg_quality: IntRange = (70, 95)  # per frame: JPEG artefacts are part of the realism
+    store_depth: bool = False
+    store_segmentation: bool = False
+    backend: Literal["auto", "egl", "osmesa"] = "auto"
+    require_gpu: bool = False
+
+    def validate(self) -> None:
+        _check_range("jpeg_quality", self.jpeg_quality, 10, 100)
+
+
+@dataclass
+class CameraConfig:
+    mount: Literal["static", "orbit", "car"] = "static"
+    height_m: Range = (0.9, 1.6)  # car-height cameras
+    distance_m: Range = (2.0, 26.0)  # from the scene centre (static/orbit) or the walkway (car)
+    fovy_deg: Range = (40.0, 65.0)  # fixed per camera: distant people really are small
+    pitch_deg: Range = (-6.0, 6.0)  # added to looking at the scene centre
+    yaw_offset_deg: Range = (-15.0, 15.0)  # so people are off-centre
+    speed_mps: Range = (2.0, 8.0)  # car mount only
+
+    def validate(self) -> None:
+        _check_range("height_m", self.height_m, 0.1, 50.0)
+        _check_range("distance_m", self.distance_m, 0.5, 200.0)
+        _check_range("fovy_deg", self.fovy_deg, 5.0, 150.0)
+        _check_range("pitch_deg", self.pitch_deg, -89.0, 89.0)
+        _check_range("yaw_offset_deg", self.yaw_offset_deg, -90.0, 90.0)
+        _check_range("speed_mps", self.speed_mps, 0.0, 40.0)
+
+
+@dataclass
+class ActorsConfig:
+    count: IntRange = (1, 3)
+    motions: list[str] = field(default_factory=lambda: ["circle_walk"])  # built-in names (simgen.mocap.procedural)
+    clips: list[str] = field(default_factory=list)  # BVH / ASF+AMC files or folders; mixed with motions
+    clip_share: float = field(default=0.5, metadata={"min": 0.0, "max": 1.0})  # share of actors on clips
+    body_seeds: IntRange = (0, 100_000)  # body shapes drawn from this seed range (disjoint train/val)
+    appearance_seeds: IntRange = (0, 100_000)
+    circle_radius_m: Range = (1.5, 6.0)
+    speed_mps: Range = (0.8, 1.7)
+    look_around_share: float = field(default=0.4, metadata={"min": 0.0, "max": 1.0})  # head yaw/pitch overlay
+    spacing_m: float = field(default=1.2, metadata={"min": 0.0, "max": 20.0})
+
+    def validate(self) -> None:
+        _check_range("count", self.count, 0, 16)
+        _check_range("body_seeds", self.body_seeds, 0)
+        _check_range("appearance_seeds", self.appearance_seeds, 0)
+        _check_range("circle_radius_m", self.circle_radius_m, 0.3, 50.0)
+        _check_range("speed_mps", self.speed_mps, 0.0, 10.0)
+
+
+@dataclass
+class EnvironmentConfig:
+    layout: Literal["street", "plaza"] = "plaza"
+    props: dict[str, int] = field(default_factory=dict)  # count per kind: car, pole, bin, tree, hydrant
+    street_length_m: float = field(default=60.0, metadata={"min": 5.0, "max": 500.0})
+    shadows: bool = True
+    backgrounds_dir: str | None = None  # optional folder of photos composited into the sky/background
+    background_share: float = field(default=0.7, metadata={"min": 0.0, "max": 1.0})
+
+
+@dataclass
+class SensorConfig:
+    noise_std: Range = (0.0, 5.0)  # Gaussian sensor noise, 8-bit units, per frame
+    blur_share: float = field(default=0.3, metadata={"min": 0.0, "max": 1.0})
+    blur_sigma_px: Range = (0.3, 1.2)
+    exposure: Range = (0.85, 1.15)
+
+    def validate(self) -> None:
+        _check_range("noise_std", self.noise_std, 0.0, 50.0)
+        _check_range("blur_sigma_px", self.blur_sigma_px, 0.0, 10.0)
+        _check_range("exposure", self.exposure, 0.1, 5.0)
+
+
+@dataclass
+class LabelConfig:
+    min_visible_pixels: int = field(default=60, metadata={"min": 1})
+    min_visible_joints: int = field(default=6, metadata={"min": 1, "max": 26})
+
+
+@dataclass
+class ScenarioConfig:
+    name: str
+    kind: Literal["rom", "circle", "c01"]  # which planner lays out the episodes
+    description: str = ""
+    shards: int = field(default=2, metadata={"min": 1, "max": 1_000_000})
+    episodes_per_shard: int = field(default=2, metadata={"min": 1, "max": 10_000})
+    frames_per_episode: int = field(default=20, metadata={"min": 1, "max": 100_000})
+    frame_stride: int = field(default=4, metadata={"min": 1, "max": 1000})  # motion frames at `fps` per rendered
+    fps: float = field(default=30.0, metadata={"min": 1.0, "max": 1000.0})
+    render: RenderConfig = field(default_factory=RenderConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    actors: ActorsConfig = field(default_factory=ActorsConfig)
+    environment: EnvironmentConfig = field(default_factory=EnvironmentConfig)
+    sensor: SensorConfig = field(default_factory=SensorConfig)
+    labels: LabelConfig = field(default_factory=LabelConfig)
+
+
+def scenario_path(name_or_path: str | os.PathLike) -> Path:
+    """A scenario name (`circle` -> scenes/circle.yaml) or a path to a YAML file."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml"):
+        if not p.is_file():
+            raise FileNotFoundError(f"scenario file not found: {p}")
+        return p
+    candidate = SCENES_DIR / f"{name_or_path}.yaml"
+    if not candidate.is_file():
+        known = sorted(x.stem for x in SCENES_DIR.glob("*.yaml") if not x.stem.startswith("_"))
+        raise FileNotFoundError(f"unknown scenario {str(name_or_path)!r}; known: {', '.join(known)} (or a .yaml path)")
+    return candidate
+
+
+def load_scenario(name_or_path: str | os.PathLike, overrides: list[str] | tuple[str, ...] = ()) -> ScenarioConfig:
+    """Load scenes/<name>.yaml (or a YAML path) with `--set` overrides into a ScenarioConfig."""
+    return load_config(scenario_path(name_or_path), ScenarioConfig, list(overrides))

@@ -1,0 +1,294 @@
+"""The static world of a scene: ground, road and sidewalks, sky, sun and props (cars, poles, bins, trees).
+
+Everything is randomised per episode from a numpy Generator (sample_environment) and added to an
+mujoco.MjSpec (add_environment). World frame: z up, metres; the street runs along x, centred on y = 0.
+Textures are generated in numpy (asphalt grain, paving tiles, grass), so there are no asset files.
+"""
+
+from __future__ import annotations
+
+import colorsys
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+LAYOUTS = ("street", "plaza")
+PROP_KINDS = ("car", "pole", "bin", "tree", "hydrant")
+SIDEWALK_HEIGHT = 0.12
+
+
+@dataclass(frozen=True)
+class Prop:
+    kind: str
+    x: float
+    y: float
+    yaw_deg: float = 0.0
+    scale: float = 1.0
+    rgb: tuple[float, float, float] = (0.5, 0.5, 0.5)
+
+
+@dataclass
+class EnvironmentParams:
+    layout: str = "street"
+    road_width: float = 7.0
+    sidewalk_width: float = 3.0
+    ground_rgb: tuple[float, float, float] = (0.35, 0.35, 0.33)
+    road_rgb: tuple[float, float, float] = (0.22, 0.22, 0.23)
+    sidewalk_rgb: tuple[float, float, float] = (0.55, 0.53, 0.5)
+    sky_top: tuple[float, float, float] = (0.35, 0.55, 0.85)
+    sky_bottom: tuple[float, float, float] = (0.8, 0.85, 0.9)
+    sun_dir: tuple[float, float, float] = (0.4, 0.3, -0.85)
+    sun_rgb: tuple[float, float, float] = (0.8, 0.78, 0.72)
+    ambient_rgb: tuple[float, float, float] = (0.35, 0.35, 0.38)
+    shadows: bool = True
+    texture_seed: int = 0
+    props: list[Prop] = field(default_factory=list)
+
+    def ground_height(self, x: float, y: float) -> float:
+        """Height (m) of the walkable surface at (x, y): sidewalks are raised by the kerb."""
+        if self.layout == "street" and self.road_width / 2 <= abs(y) <= self.road_width / 2 + self.sidewalk_width:
+            return SIDEWALK_HEIGHT
+        return 0.0
+
+
+def _rgb(h: float, s: float, v: float) -> tuple[float, float, float]:
+    return tuple(float(c) for c in colorsys.hsv_to_rgb(h % 1.0, s, v))
+
+
+def sample_environment(
+    rng: np.random.Generator,
+    layout: str = "street",
+    *,
+    props: dict[str, int] | None = None,
+    street_length: float = 60.0,
+    keep_clear: list[tuple[float, float, float]] | None = None,
+    shadows: bool = True,
+) -> EnvironmentParams:
+    """Randomise ground, sky, light and props. `props` gives the count per kind; `keep_clear` lists
+    (x, y, radius) discs where no prop may stand (actor paths, the camera)."""
+    if layout not in LAYOUTS:
+        raise ValueError(f"unknown layout {layout!r}, expected one of {LAYOUTS}")
+    elev = np.radians(rng.uniform(20, 80))
+    azim = rng.uniform(0, 2 * np.pi)
+    sun_dir = (-np.cos(elev) * np.cos(azim), -np.cos(elev) * np.sin(azim), -np.sin(elev))
+    warmth = rng.uniform(-0.08, 0.1)
+    intensity = rng.uniform(0.45, 0.9)
+    sun_rgb = tuple(float(np.clip(intensity * (1 + k * warmth), 0, 1)) for k in (1.0, 0.3, -1.0))
+    amb = rng.uniform(0.25, 0.5)
+    env = EnvironmentParams(
+        layout=layout,
+        road_width=float(rng.uniform(5.5, 9.0)),
+        sidewalk_width=float(rng.uniform(2.0, 4.5)),
+        ground_rgb=_rgb(rng.uniform(0.05, 0.35), rng.uniform(0.05, 0.5), rng.uniform(0.25, 0.6)),
+        road_rgb=_rgb(rng.uniform(0, 1), rng.uniform(0, 0.08), rng.uniform(0.15, 0.35)),
+        sidewalk_rgb=_rgb(rng.uniform(0, 0.15), rng.uniform(0, 0.25), rng.uniform(0.4, 0.75)),
+        sky_top=_rgb(rng.uniform(0.55, 0.65), rng.uniform(0.1, 0.7), rng.uniform(0.5, 0.95)),
+        sky_bottom=_rgb(rng.uniform(0.5, 0.7), rng.uniform(0.0, 0.2), rng.uniform(0.7, 1.0)),
+        sun_dir=tuple(float(c) for c in sun_dir),
+        sun_rgb=sun_rgb,
+        ambient_rgb=tuple(float(amb * c) for c in (1.0, 1.0, 1.05)),
+        shadows=shadows,
+        texture_seed=int(rng.integers(0, 2**31)),
+    )
+    env.props = sample_props(rng, env, props or {}, street_length, keep_clear or [])
+    return env
+
+
+def sample_props(
+    rng: np.random.Generator,
+    env: EnvironmentParams,
+    counts: dict[str, int],
+    length: float,
+    keep_clear: list[tuple[float, float, float]],
+) -> list[Prop]:
+    """Place `counts[kind]` props of each kind in `env`, away from the `keep_clear` discs (x, y, radius)."""
+    unknown = set(counts) - set(PROP_KINDS)
+    if unknown:
+        raise ValueError(f"unknown prop kind(s) {sorted(unknown)}, expected {PROP_KINDS}")
+    props: list[Prop] = []
+    half_road = env.road_width / 2
+    for kind in PROP_KINDS:
+        for _ in range(int(counts.get(kind, 0))):
+            for _attempt in range(30):
+                side = rng.choice([-1.0, 1.0])
+                x = float(rng.uniform(-length / 2, length / 2))
+                if env.layout == "plaza":
+                    r, a = rng.uniform(4, length / 2), rng.uniform(0, 2 * np.pi)
+                    x, y = float(r * np.cos(a)), float(r * np.sin(a))
+                    yaw = float(rng.uniform(0, 360))
+                elif kind == "car":  # parked along the kerb, facing along the street
+                    y, yaw = side * (half_road - 1.1), float(rng.choice([0.0, 180.0]) + rng.normal(0, 3))
+                else:  # on the sidewalk near the kerb
+                    y, yaw = side * (half_road + rng.uniform(0.4, 1.0)), float(rng.uniform(0, 360))
+                radius = 2.6 if kind == "car" else 0.6
+                if all((x - cx) ** 2 + (y - cy) ** 2 > (radius + cr) ** 2 for cx, cy, cr in keep_clear) and all(
+                    (x - p.x) ** 2 + (y - p.y) ** 2 > (radius + 0.8) ** 2 for p in props
+                ):
+                    break
+            else:
+                continue  # no free spot: leave this prop out
+            if kind == "car":
+                rgb = _rgb(rng.uniform(0, 1), rng.uniform(0, 0.9), rng.uniform(0.15, 0.95))
+            elif kind == "tree":
+                rgb = _rgb(rng.uniform(0.22, 0.38), rng.uniform(0.4, 0.8), rng.uniform(0.25, 0.55))
+            else:
+                rgb = _rgb(rng.uniform(0, 1), rng.uniform(0, 0.6), rng.uniform(0.2, 0.8))
+            props.append(Prop(kind, x, y, yaw, float(rng.uniform(0.85, 1.15)), rgb))
+    return props
+
+
+# --- textures ---------------------------------------------------------------------------------
+
+
+def _noise_texture(
+    rng: np.random.Generator, rgb: tuple[float, float, float], size: int, grain: float, blotch: float
+) -> np.ndarray:
+    base = np.array(rgb) * 255.0
+    fine = rng.normal(0, grain, (size, size, 1))
+    coarse = rng.normal(0, blotch, (size // 8, size // 8, 1))
+    coarse = np.kron(coarse, np.ones((8, 8, 1)))
+    img = base + fine + coarse
+    return np.clip(img, 0, 255).astype(np.uint8)
+
+
+def _tile_texture(rng: np.random.Generator, rgb: tuple[float, float, float], size: int, tiles: int) -> np.ndarray:
+    img = _noise_texture(rng, rgb, size, 10.0, 6.0).astype(np.float64)
+    step = size // tiles
+    for t in range(tiles):
+        img[t * step : t * step + 2] *= 0.7
+        img[:, t * step : t * step + 2] *= 0.7
+        for u in range(tiles):
+            img[t * step + 2 : (t + 1) * step, u * step + 2 : (u + 1) * step] *= rng.uniform(0.9, 1.1)
+    return np.clip(img, 0, 255).astype(np.uint8)
+
+
+def _add_texture(spec: mujoco.MjSpec, name: str, img: np.ndarray, repeat: tuple[float, float]) -> str:
+    tex = spec.add_texture()
+    tex.name = f"tex_{name}"
+    tex.type = mujoco.mjtTexture.mjTEXTURE_2D
+    tex.height, tex.width, tex.nchannel = img.shape[0], img.shape[1], 3
+    tex.data = np.ascontiguousarray(img).tobytes()
+    mat = spec.add_material()
+    mat.name = f"mat_{name}"
+    mat.textures[int(mujoco.mjtTextureRole.mjTEXROLE_RGB)] = tex.name
+    mat.texrepeat = list(repeat)
+    mat.specular = 0.1
+    mat.shininess = 0.1
+    return mat.name
+
+
+def _quat_z(yaw_deg: float) -> list[float]:
+    x, y, z, w = Rotation.from_euler("z", yaw_deg, degrees=True).as_quat()
+    return [w, x, y, z]
+
+
+def _geom(parent, gtype, size, pos, rgba=None, material=None, quat=None, name=None):
+    g = parent.add_geom()
+    g.type = gtype
+    g.size = list(size) + [0.0] * (3 - len(size))
+    g.pos = list(pos)
+    if quat is not None:
+        g.quat = quat
+    if rgba is not None:
+        g.rgba = list(rgba)
+    if material is not None:
+        g.material = material
+    if name is not None:
+        g.name = name
+    return g
+
+
+# --- building ---------------------------------------------------------------------------------
+
+
+def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float = 80.0) -> None:
+    """Add ground, road, sidewalks, sky, lights and props to `spec` (all static, in the worldbody)."""
+    rng = np.random.default_rng(env.texture_seed)
+    wb = spec.worldbody
+    T = mujoco.mjtGeom
+    ground = _add_texture(spec, "ground", _noise_texture(rng, env.ground_rgb, 128, 14.0, 10.0), (extent / 2,) * 2)
+    _geom(wb, T.mjGEOM_PLANE, (extent, extent, 0.1), (0, 0, 0), material=ground, name="ground")
+    if env.layout == "street":
+        road = _add_texture(spec, "road", _noise_texture(rng, env.road_rgb, 128, 9.0, 5.0), (extent / 3, 3))
+        _geom(wb, T.mjGEOM_BOX, (extent, env.road_width / 2, 0.002), (0, 0, 0.002), material=road, name="road")
+        walk = _add_texture(spec, "sidewalk", _tile_texture(rng, env.sidewalk_rgb, 128, 4), (extent / 1.5, 2))
+        for side in (-1, 1):
+            y = side * (env.road_width / 2 + env.sidewalk_width / 2)
+            _geom(
+                wb,
+                T.mjGEOM_BOX,
+                (extent, env.sidewalk_width / 2, SIDEWALK_HEIGHT / 2),
+                (0, y, SIDEWALK_HEIGHT / 2),
+                material=walk,
+                name=f"sidewalk{side:+d}",
+            )
+        for k in range(int(extent / 3)):  # dashed centre line
+            x = -extent + 6 * k
+            _geom(wb, T.mjGEOM_BOX, (1.5, 0.07, 0.001), (x, 0, 0.005), rgba=(0.92, 0.92, 0.88, 1))
+    sky = spec.add_texture()
+    sky.name = "sky"
+    sky.type = mujoco.mjtTexture.mjTEXTURE_SKYBOX
+    sky.builtin = mujoco.mjtBuiltin.mjBUILTIN_GRADIENT
+    sky.rgb1, sky.rgb2 = list(env.sky_top), list(env.sky_bottom)
+    sky.width, sky.height = 256, 1536
+    sun = wb.add_light()
+    sun.name = "sun"
+    sun.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+    sun.dir = list(env.sun_dir)
+    sun.pos = [0, 0, 30]
+    sun.diffuse = list(env.sun_rgb)
+    sun.specular = [0.1, 0.1, 0.1]
+    sun.ambient = list(env.ambient_rgb)
+    sun.castshadow = bool(env.shadows)
+    spec.visual.headlight.active = 0
+    # Clip planes are multiples of stat.extent: pin it so near = 0.1 m and far = 400 m in every scene.
+    spec.stat.extent = 20.0
+    spec.visual.map.znear = 0.005
+    spec.visual.map.zfar = 20.0
+    for i, p in enumerate(env.props):
+        _add_prop(wb, p, i, env.ground_height(p.x, p.y))
+
+
+def _add_prop(wb, p: Prop, index: int, base_z: float = 0.0) -> None:
+    T = mujoco.mjtGeom
+    body = wb.add_body()
+    body.name = f"prop{index}_{p.kind}"
+    body.pos = [p.x, p.y, base_z]
+    body.quat = _quat_z(p.yaw_deg)
+    s = p.scale
+    rgba = (*p.rgb, 1.0)
+    dark = (0.08, 0.08, 0.08, 1.0)
+    if p.kind == "car":
+        length, width = 4.3 * s, 1.8
+        _geom(body, T.mjGEOM_BOX, (length / 2, width / 2, 0.35), (0, 0, 0.65), rgba=rgba)
+        _geom(body, T.mjGEOM_BOX, (length * 0.27, width / 2 - 0.07, 0.3), (-0.2 * s, 0, 1.28), rgba=rgba)
+        _geom(
+            body, T.mjGEOM_BOX, (length * 0.25, width / 2 - 0.05, 0.22), (-0.2 * s, 0, 1.27), rgba=(0.15, 0.2, 0.25, 1)
+        )
+        for wx in (-1, 1):
+            for wy in (-1, 1):
+                _geom(
+                    body,
+                    T.mjGEOM_CYLINDER,
+                    (0.33, 0.11),
+                    (wx * length * 0.33, wy * (width / 2 - 0.05), 0.33),
+                    rgba=dark,
+                    quat=[0.7071068, 0.7071068, 0, 0],
+                )
+    elif p.kind == "pole":
+        h = 3.2 * s
+        _geom(body, T.mjGEOM_CYLINDER, (0.05, h / 2), (0, 0, h / 2), rgba=(0.35, 0.36, 0.38, 1))
+        _geom(body, T.mjGEOM_BOX, (0.02, 0.3, 0.3), (0, 0, h - 0.35), rgba=rgba)
+    elif p.kind == "bin":
+        _geom(body, T.mjGEOM_CYLINDER, (0.28 * s, 0.45 * s), (0, 0, 0.45 * s), rgba=rgba)
+    elif p.kind == "tree":
+        h = 2.6 * s
+        _geom(body, T.mjGEOM_CYLINDER, (0.12, h / 2), (0, 0, h / 2), rgba=(0.3, 0.2, 0.12, 1))
+        _geom(body, T.mjGEOM_ELLIPSOID, (1.2 * s, 1.2 * s, 1.5 * s), (0, 0, h + 0.9 * s), rgba=rgba)
+    elif p.kind == "hydrant":
+        _geom(body, T.mjGEOM_CYLINDER, (0.12, 0.35), (0, 0, 0.35), rgba=(0.75, 0.1, 0.08, 1))
+        _geom(body, T.mjGEOM_SPHERE, (0.13,), (0, 0, 0.72), rgba=(0.75, 0.1, 0.08, 1))
+    else:
+        raise ValueError(f"unknown prop kind {p.kind!r}")
