@@ -445,6 +445,22 @@ class _Builder:
         hand = fa.add_body(name=f"{side}_hand", pos=[0.0, 0.0, -d.forearm])
         self.hinges(hand, f"{side}_hand")
         self.mesh_geom(hand, "hand", f"{side}_hand", _hand_mesh(d.hand, sz.hand_w, sz.hand_t))
+        # the thumb: on the front edge of the hand, angled forward and towards the palm (the midline)
+        self.visual(
+            hand,
+            f"{side}_thumb",
+            mj.mjtGeom.mjGEOM_CAPSULE,
+            "skin",
+            fromto=[
+                0.75 * sz.hand_w,
+                -sg * 0.3 * sz.hand_t,
+                -0.12 * d.hand,
+                1.05 * sz.hand_w,
+                -sg * 0.9 * sz.hand_t,
+                -0.5 * d.hand,
+            ],
+            size=[0.8 * sz.hand_t, 0, 0],
+        )
         self.collision(
             hand,
             f"{side}_hand",
