@@ -1,0 +1,136 @@
+"""Network outputs (normalised units, crop frame) -> predictions in image pixels, mm and degrees (numpy only).
+
+The inverse of the encoding in :mod:`pedrec.transforms.augment` / :mod:`pedrec.codecs`:
+2D joints [x / W, y / H] of the crop go back to full-image pixels through the inverse crop affine, 3D joints
+(mm + 1500) / 3000 to hip-relative mm, orientation [theta / 180, phi / 360] to degrees.
+
+Flip test: a horizontally flipped crop (affine with ``flip=True``) shows a mirrored person, so the network's
+"left wrist" there is the person's right wrist. :func:`unflip_predictions` swaps left/right joints, mirrors the
+3D x axis and maps phi -> 180 - phi; 2D needs no mirroring because the flipped affine's inverse already maps
+crop pixels back to the unflipped image. :func:`merge_flip` averages the two predictions (phi by circular mean).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from pedrec.codecs import decode_joints_2d, decode_joints_3d, decode_orientation
+from pedrec.geometry import flip_joint_flags, flip_joints_3d, flip_orientation, wrap_degrees
+from pedrec.skeleton import FLIP_PERMUTATION, NUM_JOINTS
+from pedrec.transforms.crops import invert_affine
+
+#: Raw output names a predictor returns (normalised units, see pedrec.nn.model.PedRecOutput).
+RAW_KEYS: tuple[str, ...] = ("joints_2d", "joints_3d", "visibility", "orientation")
+
+
+@dataclass
+class Predictions:
+    """Decoded predictions of N person crops.
+
+    joints_2d (N, 26, 2) full-image px; joints_3d (N, 26, 3) hip-relative mm (camera axes);
+    visibility (N, 26) in [0, 1]; body / head (N, 2) [theta, phi] degrees.
+    """
+
+    joints_2d: np.ndarray
+    joints_3d: np.ndarray
+    visibility: np.ndarray
+    body: np.ndarray
+    head: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.joints_2d.shape[0])
+
+    @staticmethod
+    def concatenate(parts: list[Predictions]) -> Predictions:
+        """Stack several batches in order (an empty list gives N = 0)."""
+        if not parts:
+            return Predictions(
+                np.zeros((0, NUM_JOINTS, 2)), np.zeros((0, NUM_JOINTS, 3)), np.zeros((0, NUM_JOINTS)),
+                np.zeros((0, 2)), np.zeros((0, 2)),
+            )
+        return Predictions(**{f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Predictions)})
+
+    def take(self, index: np.ndarray | slice) -> Predictions:
+        """A subset of the persons."""
+        return Predictions(**{f.name: getattr(self, f.name)[index] for f in fields(Predictions)})
+
+
+def _check_raw(raw: dict[str, np.ndarray]) -> int:
+    missing = [k for k in RAW_KEYS if k not in raw]
+    if missing:
+        raise KeyError(f"raw network outputs lack {missing}; expected {RAW_KEYS}")
+    n = np.asarray(raw["joints_2d"]).shape[0]
+    shapes = {"joints_2d": (n, NUM_JOINTS, 2), "joints_3d": (n, NUM_JOINTS, 3), "visibility": (n, NUM_JOINTS),
+              "orientation": (n, 2, 2)}
+    for key, shape in shapes.items():
+        if np.asarray(raw[key]).shape != shape:
+            raise ValueError(f"raw output {key!r} has shape {np.asarray(raw[key]).shape}, expected {shape}")
+    return n
+
+
+def decode_outputs(
+    raw: dict[str, np.ndarray], affines: np.ndarray, input_size: tuple[int, int]
+) -> Predictions:
+    """Decode raw outputs of N crops taken with `affines` (N, 2, 3) image->crop at `input_size` (H, W).
+
+    The result is in the frame of each crop's content: for flipped crops call :func:`unflip_predictions` next.
+    """
+    n = _check_raw(raw)
+    aff = np.asarray(affines, dtype=np.float64)
+    if aff.shape != (n, 2, 3):
+        raise ValueError(f"expected {n} crop affines of shape (2, 3), got {aff.shape}")
+    h, w = input_size
+    crop_px = decode_joints_2d(np.asarray(raw["joints_2d"], dtype=np.float64), (w, h)).astype(np.float64)
+    inv = np.stack([invert_affine(a) for a in aff]) if n else np.zeros((0, 2, 3))
+    image_px = np.einsum("njk,nik->nji", crop_px, inv[:, :, :2]) + inv[:, None, :, 2]
+    orient = decode_orientation(np.asarray(raw["orientation"], dtype=np.float64))
+    return Predictions(
+        joints_2d=image_px,
+        joints_3d=decode_joints_3d(np.asarray(raw["joints_3d"])).astype(np.float64),
+        visibility=np.asarray(raw["visibility"], dtype=np.float64),
+        body=orient[:, 0],
+        head=orient[:, 1],
+    )
+
+
+def unflip_predictions(pred: Predictions) -> Predictions:
+    """Predictions of flipped crops (already mapped to image px) -> the unflipped person's labels.
+
+    Applying it twice gives the input back.
+    """
+    return Predictions(
+        joints_2d=np.asarray(pred.joints_2d)[:, FLIP_PERMUTATION],
+        joints_3d=flip_joints_3d(pred.joints_3d),
+        visibility=flip_joint_flags(pred.visibility),
+        body=flip_orientation(pred.body),
+        head=flip_orientation(pred.head),
+    )
+
+
+def circular_mean_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Circular mean of two angle arrays in degrees, in [0, 360).
+
+    Opposite angles (no defined mean) give the mean of the unit vectors' atan2, i.e. a + 90 by rounding.
+    """
+    ra, rb = np.radians(np.asarray(a, dtype=np.float64)), np.radians(np.asarray(b, dtype=np.float64))
+    return wrap_degrees(np.degrees(np.arctan2(np.sin(ra) + np.sin(rb), np.cos(ra) + np.cos(rb))))
+
+
+def merge_flip(pred: Predictions, flipped: Predictions) -> Predictions:
+    """Average a prediction with the unflipped prediction of the flipped crop (flip test)."""
+    if len(pred) != len(flipped):
+        raise ValueError(f"flip test: {len(pred)} predictions but {len(flipped)} flipped predictions")
+    f = unflip_predictions(flipped)
+
+    def orient(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+        return np.stack([0.5 * (p[:, 0] + q[:, 0]), circular_mean_deg(p[:, 1], q[:, 1])], axis=-1)
+
+    return Predictions(
+        joints_2d=0.5 * (pred.joints_2d + f.joints_2d),
+        joints_3d=0.5 * (pred.joints_3d + f.joints_3d),
+        visibility=0.5 * (pred.visibility + f.visibility),
+        body=orient(pred.body, f.body),
+        head=orient(pred.head, f.head),
+    )

@@ -1,0 +1,178 @@
+"""Batched person-crop inference shared by `pedrec eval` and `pedrec predict`.
+
+A *predictor* is any object with ``input_size`` (H, W) and ``__call__(images) -> raw`` where images are
+(B, 3, H, W) float32 ImageNet-normalised crops and raw is a dict of numpy arrays in the network's
+normalised units (``joints_2d``, ``joints_3d``, ``visibility``, ``orientation``). :class:`ModelPredictor`
+wraps a PedRecNet; tests plug in exact "oracle" predictors. Torch is imported only by ModelPredictor.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any, Protocol
+
+import numpy as np
+
+from pedrec.eval.decode import Predictions, decode_outputs, merge_flip, unflip_predictions
+from pedrec.transforms.augment import normalize_image
+from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, crop_affine, warp_image
+
+
+class Predictor(Protocol):
+    input_size: tuple[int, int]
+
+    def __call__(self, images: np.ndarray) -> dict[str, np.ndarray]: ...
+
+
+class ModelPredictor:
+    """A PedRecNet as a predictor: torch.no_grad, eval mode, optional bf16 autocast (CPU or CUDA)."""
+
+    def __init__(self, model: Any, device: str = "cpu", bf16: bool = False) -> None:
+        import torch
+
+        self.torch = torch
+        self.device = torch.device(device)
+        self.model = model.to(self.device).eval()
+        self.input_size = tuple(model.config.input_size)
+        self.bf16 = bool(bf16)
+
+    def __call__(self, images: np.ndarray) -> dict[str, np.ndarray]:
+        torch = self.torch
+        x = torch.from_numpy(np.ascontiguousarray(images, dtype=np.float32)).to(self.device)
+        with torch.no_grad(), torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=self.bf16):
+            out = self.model(x)
+        return {
+            "joints_2d": out.joints_2d.float().cpu().numpy(),
+            "joints_3d": out.joints_3d.float().cpu().numpy(),
+            "visibility": out.visibility.float().cpu().numpy(),
+            "orientation": out.orientation.float().cpu().numpy(),
+        }
+
+
+def load_predictor(checkpoint: str, device: str = "cpu", bf16: bool = False) -> tuple[ModelPredictor, dict]:
+    """Load a checkpoint written by pedrec.nn.checkpoint.save -> (predictor, checkpoint extra)."""
+    from pedrec.nn import checkpoint as ckpt
+
+    model, extra = ckpt.load(checkpoint, map_location=device)
+    return ModelPredictor(model, device=device, bf16=bf16), extra
+
+
+def crop_box(
+    image: np.ndarray, bbox: np.ndarray, input_size: tuple[int, int], flip: bool = False, padding: float = BOX_PADDING
+) -> tuple[np.ndarray, np.ndarray]:
+    """The normalised (3, H, W) crop of a person box and its image->crop affine (mirrored when `flip`)."""
+    h, w = input_size
+    center, size = box_to_center_size(bbox, w / h, padding)
+    affine = crop_affine(center, size, input_size, flip=flip)
+    return normalize_image(warp_image(image, affine, input_size)), affine
+
+
+def predict_crops(
+    predictor: Predictor, images: np.ndarray, affines: np.ndarray, flip_test: bool = False,
+    flipped: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Predictions:
+    """Run one batch of crops; with `flip_test` the flipped crops (images, affines) run in the same call."""
+    n = images.shape[0]
+    if flip_test:
+        if flipped is None:
+            raise ValueError("flip test needs the flipped crops")
+        raw = predictor(np.concatenate([images, flipped[0]]))
+        both = decode_outputs(raw, np.concatenate([affines, flipped[1]]), predictor.input_size)
+        return merge_flip(both.take(slice(0, n)), both.take(slice(n, 2 * n)))
+    return decode_outputs(predictor(images), affines, predictor.input_size)
+
+
+def predict_image_boxes(
+    predictor: Predictor, image: np.ndarray, boxes: Sequence[Sequence[float]], flip_test: bool = False,
+    batch_size: int = 32,
+) -> Predictions:
+    """Predictions for person boxes (x, y, w, h) of one image."""
+    parts = []
+    for start in range(0, len(boxes), batch_size):
+        chunk = boxes[start : start + batch_size]
+        crops = [crop_box(image, b, predictor.input_size) for b in chunk]
+        flipped = None
+        if flip_test:
+            fc = [crop_box(image, b, predictor.input_size, flip=True) for b in chunk]
+            flipped = (np.stack([c[0] for c in fc]), np.stack([c[1] for c in fc]))
+        parts.append(
+            predict_crops(predictor, np.stack([c[0] for c in crops]), np.stack([c[1] for c in crops]), flip_test,
+                          flipped)
+        )
+    return Predictions.concatenate(parts)
+
+
+def _cached_image(sample: Any, cache: dict) -> np.ndarray:
+    """Decode a sample's image once per consecutive run of samples sharing a loader target."""
+    loader = sample.image_loader
+    key = getattr(loader, "path", None)  # ImageFile loaders; other loaders are decoded every time
+    if key is not None and cache.get("key") == key:
+        return cache["image"]
+    image = sample.load_image()
+    if key is not None:
+        cache.update(key=key, image=image)
+    return image
+
+
+def predict_samples(
+    predictor: Predictor,
+    samples: Iterable[Any],
+    flip_test: bool = False,
+    batch_size: int = 32,
+    on_sample: Callable[[Any], None] | None = None,
+    progress: Any = None,
+) -> tuple[Predictions, float]:
+    """Predict every Sample (its bbox on its image) in order -> (predictions, seconds spent in crops+model).
+
+    `on_sample` sees each sample as it is cropped (to gather labels in one pass); `progress` is an
+    optional tqdm-like object with ``update(n)``.
+    """
+    if batch_size < 1:
+        raise ValueError(f"batch size must be >= 1, got {batch_size}")
+    parts: list[Predictions] = []
+    cache: dict = {}
+    buf: list[tuple[np.ndarray, np.ndarray]] = []
+    fbuf: list[tuple[np.ndarray, np.ndarray]] = []
+    seconds = 0.0
+
+    def flush() -> None:
+        nonlocal seconds
+        if not buf:
+            return
+        t0 = time.perf_counter()
+        flipped = (np.stack([c[0] for c in fbuf]), np.stack([c[1] for c in fbuf])) if flip_test else None
+        parts.append(
+            predict_crops(predictor, np.stack([c[0] for c in buf]), np.stack([c[1] for c in buf]), flip_test, flipped)
+        )
+        seconds += time.perf_counter() - t0
+        if progress is not None:
+            progress.update(len(buf))
+        buf.clear()
+        fbuf.clear()
+
+    for sample in samples:
+        if on_sample is not None:
+            on_sample(sample)
+        image = _cached_image(sample, cache)
+        t0 = time.perf_counter()
+        buf.append(crop_box(image, sample.bbox, predictor.input_size))
+        if flip_test:
+            fbuf.append(crop_box(image, sample.bbox, predictor.input_size, flip=True))
+        seconds += time.perf_counter() - t0
+        if len(buf) >= batch_size:
+            flush()
+    flush()
+    return Predictions.concatenate(parts), seconds
+
+
+__all__ = [
+    "ModelPredictor",
+    "Predictor",
+    "crop_box",
+    "load_predictor",
+    "predict_crops",
+    "predict_image_boxes",
+    "predict_samples",
+    "unflip_predictions",
+]
