@@ -51,26 +51,20 @@ def _yaw(q, deg):
     return q
 
 
-def _label(plan, model, data, t, infos, renderer):
+def _label(plan, model, data, t, infos, renderer, use_rays=True, diagnostics=None):
     pose_frame(model, data, plan, t)
     rgb, seg, depth = renderer.render(data, CAMERA_NAME)
     owner, geom_map = owner_maps(model, seg, infos)
+    rays = RayTester(model, data, plan.cameras[t], geom_owners(model, infos)) if use_rays else None
     out = []
     for a, info in zip(plan.actors, infos, strict=True):
-        out.append(
-            label_actor(
-                model,
-                data,
-                info,
-                plan.cameras[t],
-                body_forward(model, data, a.prefix),
-                head_forward(model, data, a.prefix),
-                owner,
-                geom_map,
-                depth,
-                LabelSettings(1, 1),
-            )
-        )
+        diag = {} if diagnostics is not None else None
+        forward, head = body_forward(model, data, a.prefix), head_forward(model, data, a.prefix)
+        settings = LabelSettings(1, 1)
+        out.append(label_actor(model, data, info, plan.cameras[t], forward, head, owner, geom_map, depth, settings,
+                               rays, diag))
+        if diagnostics is not None:
+            diagnostics.append(diag.get("edge"))
     return out
 
 
