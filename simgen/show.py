@@ -28,6 +28,7 @@ BODY_ARROW_COLOR = (255, 230, 0)  # RGB yellow
 HEAD_ARROW_COLOR = (255, 0, 255)  # RGB magenta
 _SHIFT = 4  # cv2 sub-pixel bits
 _NEAR_MM = 10.0
+_MAX_PX = 1e5
 
 
 @dataclass(frozen=True)
@@ -99,6 +100,11 @@ def _pt(uv: np.ndarray, scale: float) -> tuple[int, int]:
     return int(round((uv[0] * scale - 0.5) * (1 << _SHIFT))), int(round((uv[1] * scale - 0.5) * (1 << _SHIFT)))
 
 
+def _drawable(*uvs: np.ndarray) -> bool:
+    """Finite and within cv2's fixed-point range (joints near or behind the camera project far away)."""
+    return all(np.all(np.isfinite(uv)) and np.all(np.abs(uv) < _MAX_PX) for uv in uvs)
+
+
 def _dim(color: tuple[int, int, int], f: float = 0.45) -> tuple[int, int, int]:
     return tuple(int(c * f) for c in color)
 
@@ -107,8 +113,12 @@ def _dashed_rect(img: np.ndarray, box: np.ndarray, scale: float, color: tuple[in
                  dash_px: float) -> None:
     import cv2
 
-    x, y, w, h = box
-    corners = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h], [x, y]])
+    # Clip to just outside the canvas: sides beyond it stay invisible, and no dashes are spent off-image.
+    margin = (thickness + 2) / scale
+    hi = np.array([img.shape[1], img.shape[0]]) / scale + margin
+    x0, y0 = np.clip(box[:2], -margin, hi)
+    x1, y1 = np.clip(box[:2] + box[2:], -margin, hi)
+    corners = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]])
     for a, b in zip(corners[:-1], corners[1:], strict=True):
         length = np.linalg.norm(b - a) * scale
         n = max(1, int(length / dash_px))
@@ -136,15 +146,16 @@ def draw_persons(image: np.ndarray, persons: list[PersonLabels], K: np.ndarray, 
         color = track_color(p.track_id)
         x, y, bw, bh = p.bbox
         cv2.rectangle(img, _pt((x, y), scale), _pt((x + bw, y + bh), scale), color, thick, aa, _SHIFT)
-        _dashed_rect(img, p.bbox_full, scale, color, thick, dash_px=6.0 * thick)
+        if np.all(np.isfinite(p.bbox_full)):  # clipped to the canvas when drawn
+            _dashed_rect(img, p.bbox_full, scale, color, thick, dash_px=6.0 * thick)
         for (a, b), c in zip(LIMBS, LIMB_COLORS, strict=True):
-            if not (p.supported[a] and p.supported[b]):
+            if not (p.supported[a] and p.supported[b] and _drawable(p.joints_2d[a], p.joints_2d[b])):
                 continue
             both = p.visible[a] and p.visible[b]
             cv2.line(img, _pt(p.joints_2d[a], scale), _pt(p.joints_2d[b], scale), c if both else _dim(c),
                      thick if both else max(1, thick // 2), aa, _SHIFT)
         for j, c in enumerate(JOINT_COLORS):
-            if not p.supported[j]:
+            if not (p.supported[j] and _drawable(p.joints_2d[j])):
                 continue
             if p.visible[j]:
                 cv2.circle(img, _pt(p.joints_2d[j], scale), radius, c, -1, aa, _SHIFT)
@@ -154,7 +165,7 @@ def draw_persons(image: np.ndarray, persons: list[PersonLabels], K: np.ndarray, 
         for origin, d, length, c in ((p.joints_3d_cam[ROOT_JOINT], p.body_dir, BODY_ARROW_MM, BODY_ARROW_COLOR),
                                      (head, p.head_dir, HEAD_ARROW_MM, HEAD_ARROW_COLOR)):
             seg = arrow_pixels(origin, d, length, K)
-            if seg is not None and np.all(np.isfinite(seg)):
+            if seg is not None and _drawable(seg):
                 cv2.arrowedLine(img, _pt(seg[0], scale), _pt(seg[1], scale), c, thick + 1, aa, _SHIFT, 0.25)
         text = f"{p.track_id} {p.action}"
         org = (int(x * scale), max(int(y * scale) - 3, 10))

@@ -89,3 +89,20 @@ def test_errors_name_the_problem(dataset: Path, tmp_path: Path, capsys: pytest.C
     assert "manifest.json" in capsys.readouterr().err
     assert main(["show", str(dataset), "--index", "0", "--out", str(tmp_path / "x.png"), "--scale", "0"]) == 1
     assert not (tmp_path / "x.png").exists()
+
+
+def test_points_behind_the_camera_are_skipped() -> None:
+    from simgen.show import PersonLabels, draw_persons
+
+    uv = np.full((26, 2), 50.0)
+    uv[3] = (1e12, -1e12)  # a joint next to the camera plane projects absurdly far
+    uv[4] = (np.nan, np.nan)
+    p = PersonLabels(track_id=2, action="walk", bbox=np.array([40.0, 40.0, 20.0, 20.0]),
+                     bbox_full=np.array([-1e9, 40.0, 2e9, 20.0]), joints_2d=uv, joints_3d_cam=np.full((26, 3), 3000.0),
+                     visible=np.ones(26, bool), supported=np.ones(26, bool), body_dir=np.array([1.0, 0, 0]),
+                     head_dir=np.array([0, 0, -1.0]))
+    img = draw_persons(np.zeros((100, 120, 3), np.uint8), [p], datasets.K)
+    assert img.shape == (100, 120, 3) and img[50, 50].any()
+    # the full box runs off both sides: its dashed top edge is drawn across the image at y = 40
+    lit = img[39:42, :36].any(axis=(0, 2))  # left of the visible box
+    assert 8 <= lit.sum() <= 30, lit  # dashes: partly lit, partly gaps
