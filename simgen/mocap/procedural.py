@@ -451,6 +451,57 @@ def wave(
     return pose.clip(fps, "wave", "wave", {"side": side, "wave_hz": wave_hz, "seed": seed})
 
 
+def trip_and_fall(
+    seed: int = 0,
+    duration: float = 4.0,
+    fps: float = 30.0,
+    speed: float = 1.3,
+    trip_time: float = 1.5,
+    fall_time: float = 0.9,
+    style: float = 0.3,
+    heading_deg: float = 0.0,
+) -> Clip:
+    """A kinematic trip-and-fall seed: walk (as `walk`) until ``trip_time`` s, pitch forward over ``fall_time`` s
+    with the arms thrown forward, then lie prone. Momentum carries the root on, decaying to rest; the root is raised
+    wherever a joint or end site would go below the ground, so the body ends resting on it."""
+    if not (0 < trip_time and 0 < fall_time):
+        raise ValueError("trip_time and fall_time must be positive")
+    t = _frames(duration, fps)
+    st = _style(seed, style)
+    stride, duty, extent, lift = _gait_params(speed, None, False)
+    h = np.deg2rad(heading_deg)
+    direction = np.array([np.cos(h), np.sin(h)])
+    tw = np.minimum(t, trip_time)  # the walk freezes at the trip; the fall blends away from it
+    pose = _locomotion(
+        t, speed * tw[:, None] * direction, np.full(t.size, h), st["phase"] + 2 * np.pi * speed * tw / stride,
+        extent, duty, lift, st, 20.0, heel_off_deg=35, root_cap=0.975,
+    )
+    final = _Pose(1)
+    final.set("Hips", _mul(_rz(h), _ry(np.pi / 2)))  # face down
+    final.set("Neck", _ry(np.deg2rad(-35.0)))  # head lifted off the ground
+    final.set("Head", _ry(np.deg2rad(-15.0)))
+    for side, sgn in (("Left", 1.0), ("Right", -1.0)):
+        final.set(f"{side}Arm", _mul(_rx(sgn * np.deg2rad(25.0)), _ry(np.deg2rad(-160.0))))
+        final.set(f"{side}ForeArm", _ry(np.deg2rad(-20.0)))
+        final.set(f"{side}Leg", _ry(np.deg2rad(10.0)))
+        final.set(f"{side}Foot", _ry(np.deg2rad(45.0)))
+    s = np.clip((t - trip_time) / fall_time, 0.0, 1.0)
+    blend = _smooth(s)
+    pose.rot = quat.slerp(pose.rot, final.rot, np.repeat(blend[:, None], len(rig.JOINT_NAMES), 1))
+    trip_xy = speed * trip_time * direction
+    z0 = float(pose.root[np.searchsorted(t, trip_time - 1e-9).clip(0, t.size - 1), 2])
+    falling = t >= trip_time
+    travel = speed * fall_time * (s - 0.5 * s**2)  # walking speed at the trip, at rest when down
+    pose.root[falling, :2] = trip_xy + travel[falling, None] * direction
+    pose.root[falling, 2] = z0 + (0.05 - z0) * s[falling] ** 2  # gravity-like: slow start, fast end
+    clip = pose.clip(fps, "trip", "trip_and_fall", {"trip_time": trip_time, "fall_time": fall_time, "seed": seed})
+    fk = clip.forward_kinematics()
+    ends = clip.end_site_positions(fk)
+    low = np.minimum(fk.positions[..., 2].min(1), np.min([e[:, 2] for e in ends.values()], axis=0))
+    clip.root_translation[falling, 2] += np.maximum(0.0, -low[falling])
+    return clip
+
+
 #: Joint groups of the range-of-motion sweep; bilateral arm groups move together, legs one side at a time.
 ROM_GROUPS: dict[str, list[list[str]]] = {
     "head": [["Neck", "Head"]],
@@ -524,6 +575,7 @@ MOTIONS: dict[str, Callable[..., Clip]] = {
     "hitchhike": hitchhike,
     "wave": wave,
     "rom": rom,
+    "trip_and_fall": trip_and_fall,
 }
 
 

@@ -273,3 +273,21 @@ def test_cli_writes_every_motion(tmp_path):
     assert main(["--out", str(tmp_path), "--fps", "10"]) == 0
     assert sorted(p.stem for p in tmp_path.glob("*.bvh")) == sorted(MOTIONS)
     assert read_bvh(tmp_path / "wave.bvh").fps == pytest.approx(10.0)
+
+
+def test_trip_and_fall_walks_then_lies_prone_on_the_ground():
+    clip = MOTIONS["trip_and_fall"](seed=2, duration=4.0, fps=30.0, speed=1.2, trip_time=1.5, fall_time=0.9)
+    assert clip.action == "trip"
+    t = clip.times
+    vel = np.diff(clip.root_translation[:, 0]) * clip.fps
+    np.testing.assert_allclose(vel[t[1:] <= 1.5], 1.2, atol=1e-9)  # walking before the trip
+    fk, ends = _fk(clip)
+    low = np.minimum(fk.positions[..., 2].min(1), np.min([e[:, 2] for e in ends.values()], axis=0))
+    assert low.min() > -1e-9  # nothing goes below the ground
+    down = t >= 2.4
+    np.testing.assert_allclose(low[down], 0.0, atol=1e-9)  # resting on the ground
+    np.testing.assert_allclose(np.diff(clip.root_translation[down], axis=0), 0.0, atol=1e-12)
+    up = quat.to_matrix(clip.rotations[:, 0]) @ [0.0, 0.0, 1.0]
+    assert up[-1] @ [1.0, 0.0, 0.0] > 0.99  # the body axis points forward: prone
+    assert np.all(fk.positions[down][..., 2] < 0.5)
+    assert ends[clip.index("Head")][-1, 0] > clip.root_translation[-1, 0] + 0.5
