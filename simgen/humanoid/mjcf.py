@@ -255,6 +255,13 @@ class _Builder:
             **kw,
         )
 
+    def trunk_capsule(self, b: object, part: str, half_width: float, radius: float, z: float) -> None:
+        """A left-right capsule filling a trunk section (kept at least a little long for very round bodies)."""
+        half = max(0.2 * radius, half_width - radius)
+        self.collision(
+            b, part, part, self.mj.mjtGeom.mjGEOM_CAPSULE, fromto=[0, -half, z, 0, half, z], size=[radius, 0, 0]
+        )
+
     def hinges(self, b: object, body_name: str) -> None:
         for h in HINGES:
             if h.body == body_name:
@@ -281,34 +288,20 @@ class _Builder:
 
     # --- the tree ---
     def build(self) -> None:
-        mj, d, sz = self.mj, self.d, self.sz
+        d, sz = self.d, self.sz
         t_len = d.torso
         profile = _torso_profile(sz)
         pelvis = self.spec.worldbody.add_body(name="pelvis", pos=[0.0, 0.0, d.hip_z])
         pelvis.add_freejoint(name=ROOT_JOINT_NAME)
         self.mesh_geom(pelvis, "pelvis", "pelvis", _torso_piece(profile, t_len, -0.15, 0.26, 0.0, 7))
-        self.collision(
-            pelvis,
-            "pelvis",
-            "pelvis",
-            mj.mjtGeom.mjGEOM_CAPSULE,
-            fromto=[0, -(sz.hips - 0.9 * sz.pelvis_depth), 0, 0, sz.hips - 0.9 * sz.pelvis_depth, 0],
-            size=[0.9 * sz.pelvis_depth, 0, 0],
-        )
+        self.trunk_capsule(pelvis, "pelvis", sz.hips, 0.9 * sz.pelvis_depth, 0.0)
         self.site(pelvis, "hip_center", (0.0, 0.0, 0.0))
 
         lumbar = pelvis.add_body(name="lumbar", pos=[0.0, 0.0, d.lumbar_dz])
         self.hinges(lumbar, "lumbar")
         self.mesh_geom(lumbar, "lumbar", "lumbar", _torso_piece(profile, t_len, 0.12, 0.68, d.lumbar_dz, 7))
         zc = 0.5 * d.chest_dz
-        self.collision(
-            lumbar,
-            "lumbar",
-            "lumbar",
-            mj.mjtGeom.mjGEOM_CAPSULE,
-            fromto=[0, -(sz.waist - sz.waist_depth), zc, 0, sz.waist - sz.waist_depth, zc],
-            size=[0.9 * sz.waist_depth, 0, 0],
-        )
+        self.trunk_capsule(lumbar, "lumbar", sz.waist, 0.9 * sz.waist_depth, zc)
         self.site(lumbar, "spine_center", (0.0, 0.0, 0.5 * t_len - d.lumbar_dz))
 
         chest = lumbar.add_body(name="chest", pos=[0.0, 0.0, d.chest_dz])
@@ -316,14 +309,7 @@ class _Builder:
         chest_origin = d.lumbar_dz + d.chest_dz
         self.mesh_geom(chest, "chest", "chest", _torso_piece(profile, t_len, 0.56, 1.08, chest_origin, 9))
         zc = 0.55 * d.shoulder_dz
-        self.collision(
-            chest,
-            "chest",
-            "chest",
-            mj.mjtGeom.mjGEOM_CAPSULE,
-            fromto=[0, -(sz.chest - sz.chest_depth), zc, 0, sz.chest - sz.chest_depth, zc],
-            size=[0.9 * sz.chest_depth, 0, 0],
-        )
+        self.trunk_capsule(chest, "chest", sz.chest, 0.9 * sz.chest_depth, zc)
 
         self.neck_and_head(chest)
         for side in ("left", "right"):

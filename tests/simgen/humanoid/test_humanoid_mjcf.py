@@ -183,3 +183,19 @@ def test_importing_the_package_does_not_import_mujoco():
     code = "import sys, simgen.humanoid, simgen.render.backend; print('mujoco' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {"height": 1.0, "bmi": 45.0, "shoulder_width": 0.17, "hip_width": 0.15},
+        {"height": 2.1, "bmi": 13.0, "shoulder_width": 0.28, "hip_width": 0.07},
+        {"height": 1.0, "bmi": 13.0, "shoulder_width": 0.28, "hip_width": 0.15},
+        {"height": 2.1, "bmi": 45.0, "shoulder_width": 0.17, "hip_width": 0.07},
+    ],
+)
+def test_extreme_bodies_compile_with_the_right_mass(kw):
+    body = BodyParams(**kw)
+    model = build_model(body)
+    assert model.body_subtreemass[model.body(f"{P}pelvis").id] == pytest.approx(body.bmi * body.height**2)
+    assert _lowest_collision_point(model, _rest(model), P) == pytest.approx(0.0, abs=1e-6)
