@@ -144,3 +144,13 @@ def test_cli_default_fps_and_errors(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert "dataset directory not found" in capsys.readouterr().err
     assert main(["export", "usd", str(ds), "--scene", "0", "--out", str(tmp_path / "c.txt")]) == 1
     assert ".usda" in capsys.readouterr().err
+
+
+def test_stage_passes_usd_validators(stage_path: Path) -> None:
+    from pxr import UsdValidation
+
+    validators = UsdValidation.ValidationRegistry().GetOrLoadAllValidators()
+    names = {v.GetMetadata().name for v in validators}
+    assert {"usdSkelValidators:SkelBindingApiAppliedValidator", "usdGeomValidators:StageMetadataChecker"} <= names
+    errors = UsdValidation.ValidationContext(validators).Validate(Usd.Stage.Open(str(stage_path)))
+    assert [e.GetMessage() for e in errors] == []
