@@ -9,6 +9,8 @@ from pedrec.cli_common import run
 #: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
 SUBCOMMANDS: list[str] = [
     "pedrec.commands.export_cmd",
+    "pedrec.commands.train_cmd",
+    "pedrec.commands.lr_find_cmd",
     "pedrec.commands.eval_cmd",
     "pedrec.commands.predict_cmd",
 ]

@@ -1,0 +1,280 @@
+"""Typed training configuration (loaded with :func:`pedrec.config.load_config`).
+
+Relative dataset paths are resolved against the directory of the config file that was loaded (the
+leaf file, after inheritance); if nothing exists there, against the current working directory.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from pedrec.config import ConfigError, from_dict, load_yaml_with_inheritance, parse_override
+from pedrec.nn.config import ORIENTATION_LOSSES, ORIENTATION_READOUTS
+
+DATASET_KINDS: tuple[str, ...] = ("pedrec", "coco", "h36m", "tud", "real_persons")
+TASK_NAMES: tuple[str, ...] = ("joints_2d", "joints_3d", "visibility", "orientation")
+
+
+@dataclass
+class DatasetConfig:
+    """One source of samples.
+
+    kind: pedrec (a PedRec-format directory, e.g. a simgen render), coco, h36m, tud or real_persons.
+    path: pedrec: the dataset directory; coco: the annotation JSON; h36m: the annotation npz;
+      tud: the dataset root; real_persons: the persons.json.
+    images: coco/h36m image folder. cameras: h36m cameras.pkl. mebow: coco MEBOW orientation JSON.
+    split: tud split. weight: relative sampling weight in the mix. subsample: keep every n-th sample.
+    max_samples: keep at most this many (after subsampling; 0 = all).
+    """
+
+    kind: Literal["pedrec", "coco", "h36m", "tud", "real_persons"] = "pedrec"
+    path: str = ""
+    name: str = ""
+    images: str = ""
+    cameras: str = ""
+    mebow: str = ""
+    split: str = "train"
+    weight: float = field(default=1.0, metadata={"min": 0.0})
+    subsample: int = field(default=1, metadata={"min": 1})
+    max_samples: int = field(default=0, metadata={"min": 0})
+
+    def validate(self) -> None:
+        if not self.path:
+            raise ValueError("path: required (a dataset directory or annotation file)")
+        if self.kind in ("coco", "h36m") and not self.images:
+            raise ValueError(f"images: required for kind {self.kind!r}")
+
+    @property
+    def label(self) -> str:
+        return self.name or Path(self.path).stem or self.kind
+
+
+@dataclass
+class DataConfig:
+    """Training and validation sources, loader settings and the sampling plan."""
+
+    train: list[DatasetConfig] = field(default_factory=list)
+    val: list[DatasetConfig] = field(default_factory=list)
+    epoch_size: int = field(default=0, metadata={"min": 0})  # samples per epoch; 0 = sum of source sizes
+    batch_size: int = field(default=32, metadata={"min": 1})
+    val_batch_size: int = field(default=64, metadata={"min": 1})
+    val_max_samples: int = field(default=0, metadata={"min": 0})  # per validation source; 0 = all
+    workers: int = field(default=2, metadata={"min": 0})
+    prefetch_factor: int = field(default=4, metadata={"min": 1})
+    drop_last: bool = True
+
+
+@dataclass
+class AugmentSettings:
+    """Augmentation (pedrec.transforms.augment.AugmentConfig fields); enabled=false trains on plain crops."""
+
+    enabled: bool = True
+    scale: float = field(default=0.25, metadata={"min": 0.0, "max": 0.9})
+    rotation_deg: float = field(default=30.0, metadata={"min": 0.0, "max": 180.0})
+    rotation_prob: float = field(default=0.5, metadata={"min": 0.0, "max": 1.0})
+    flip_prob: float = field(default=0.5, metadata={"min": 0.0, "max": 1.0})
+
+
+@dataclass
+class ModelSettings:
+    """pedrec.nn.ModelConfig fields (input size lives here too)."""
+
+    backbone: str = "resnet50"
+    input_height: int = 256
+    input_width: int = 192
+    deconv_channels: int = field(default=256, metadata={"min": 1})
+    orientation_readout: str = field(default="circular", metadata={"choices": ORIENTATION_READOUTS})
+    orientation_loss: str = field(default="bins_ce", metadata={"choices": ORIENTATION_LOSSES})
+    phi_sigma_deg: float = field(default=8.0, metadata={"min": 0.1})
+    theta_sigma_deg: float = field(default=8.0, metadata={"min": 0.1})
+    pretrained: str | None = None
+
+    def validate(self) -> None:
+        self.model_config()  # raises ValueError with the model's message
+
+    def model_config(self):
+        from pedrec.nn.config import ModelConfig
+
+        return ModelConfig(**{k: getattr(self, k) for k in ModelConfig.__dataclass_fields__})
+
+
+@dataclass
+class StageConfig:
+    """One curriculum stage, run `cycles` times. A cycle is a frozen phase then an unfrozen phase.
+
+    frozen phase: `frozen_epochs` epochs, backbone frozen, 1cycle to `lr` on the other groups.
+    unfrozen phase: `unfrozen_epochs` epochs, 1cycle to `backbone_lr` (backbone) and `unfrozen_lr` (rest).
+    tasks: the losses trained in this stage (labels of the others are masked out).
+    datasets: names of data.train sources used in this stage (empty: all).
+    """
+
+    name: str = "stage"
+    tasks: list[str] = field(default_factory=lambda: list(TASK_NAMES))
+    datasets: list[str] = field(default_factory=list)
+    cycles: int = field(default=1, metadata={"min": 1})
+    frozen_epochs: int = field(default=0, metadata={"min": 0})
+    unfrozen_epochs: int = field(default=1, metadata={"min": 0})
+    lr: float = field(default=4e-3, metadata={"min": 0.0})
+    backbone_lr: float = field(default=2e-4, metadata={"min": 0.0})
+    unfrozen_lr: float = field(default=4e-4, metadata={"min": 0.0})
+
+    def validate(self) -> None:
+        bad = [t for t in self.tasks if t not in TASK_NAMES]
+        if bad:
+            raise ValueError(f"tasks: unknown task {bad[0]!r} (known: {', '.join(TASK_NAMES)})")
+        if not self.tasks:
+            raise ValueError("tasks: at least one task is needed")
+        if self.frozen_epochs + self.unfrozen_epochs < 1:
+            raise ValueError("frozen_epochs + unfrozen_epochs must be at least 1")
+
+
+@dataclass
+class OptimConfig:
+    """AdamW and the 1cycle shape (shared by all stages)."""
+
+    weight_decay: float = field(default=1e-2, metadata={"min": 0.0})
+    betas: tuple[float, float] = (0.9, 0.999)
+    eps: float = field(default=1e-8, metadata={"min": 0.0})
+    pct_start: float = field(default=0.3, metadata={"min": 0.0, "max": 1.0})
+    div_factor: float = field(default=25.0, metadata={"min": 1.0})
+    final_div_factor: float = field(default=1e4, metadata={"min": 1.0})
+    grad_clip: float = field(default=0.0, metadata={"min": 0.0})  # 0 = off
+    uncertainty_weighting: bool = True
+    freeze_bn: bool = True  # backbone BatchNorm in eval mode (running stats frozen) while it is frozen
+
+
+@dataclass
+class LrFindConfig:
+    """`pedrec lr-find` range test."""
+
+    min_lr: float = field(default=1e-7, metadata={"min": 0.0})
+    max_lr: float = field(default=1.0, metadata={"min": 0.0})
+    steps: int = field(default=100, metadata={"min": 2})
+    smoothing: float = field(default=0.05, metadata={"min": 0.01, "max": 1.0})  # EMA weight of a new loss
+    diverge_factor: float = field(default=4.0, metadata={"min": 1.0})
+
+
+@dataclass
+class TrainConfig:
+    """A whole training run."""
+
+    name: str = "run"
+    seed: int = 0
+    out: str = "runs/run"
+    device: str = "auto"  # auto | cpu | cuda | cuda:N
+    precision: Literal["fp32", "bf16", "amp"] = "bf16"
+    channels_last: bool = True
+    threads: int = field(default=0, metadata={"min": 0})  # torch intra-op threads; 0 = leave torch's default
+    orientation_frame: Literal["camera", "allocentric"] = "camera"
+    init_checkpoint: str = ""  # start from these weights (e.g. the previous stage's last.pt)
+    tensorboard: bool = True
+    keep_epoch_checkpoints: bool = False
+    log_every: int = field(default=50, metadata={"min": 1})
+    data: DataConfig = field(default_factory=DataConfig)
+    model: ModelSettings = field(default_factory=ModelSettings)
+    augment: AugmentSettings = field(default_factory=AugmentSettings)
+    optim: OptimConfig = field(default_factory=OptimConfig)
+    stages: list[StageConfig] = field(default_factory=lambda: [StageConfig()])
+    lr_find: LrFindConfig = field(default_factory=LrFindConfig)
+
+    def validate(self) -> None:
+        if not self.stages:
+            raise ValueError("stages: at least one stage is needed")
+        names = [d.label for d in self.data.train]
+        for i, st in enumerate(self.stages):
+            for n in st.datasets:
+                if n not in names:
+                    raise ValueError(f"stages[{i}].datasets: no data.train source named {n!r} (have {names})")
+        if self.device not in ("auto", "cpu", "cuda") and not self.device.startswith("cuda:"):
+            raise ValueError(f"device: expected auto, cpu, cuda or cuda:N, got {self.device!r}")
+
+    @property
+    def total_epochs(self) -> int:
+        return sum(s.cycles * (s.frozen_epochs + s.unfrozen_epochs) for s in self.stages)
+
+
+def _resolve(path: str, base: Path) -> str:
+    if not path or os.path.isabs(path):
+        return path
+    candidate = base / path
+    if candidate.exists() or not Path(path).exists():
+        return str(candidate)
+    return str(Path(path).resolve())
+
+
+def resolve_paths(cfg: TrainConfig, base: Path) -> TrainConfig:
+    """Make dataset and checkpoint paths absolute (relative to `base`, else the working directory)."""
+    for d in [*cfg.data.train, *cfg.data.val]:
+        for key in ("path", "images", "cameras", "mebow"):
+            setattr(d, key, _resolve(getattr(d, key), base))
+    if cfg.init_checkpoint:
+        cfg.init_checkpoint = _resolve(cfg.init_checkpoint, base)
+    if cfg.model.pretrained:
+        cfg.model.pretrained = _resolve(cfg.model.pretrained, base)
+    return cfg
+
+
+def load_train_config(path: str | os.PathLike, overrides: Sequence[str] = ()) -> TrainConfig:
+    """Load a training config with `inherit:` and `--set` overrides; paths resolved (see module doc).
+
+    Overrides may index lists: ``data.train.0.path=DIR`` (an index one past the end appends an item).
+    """
+    data = apply_overrides(load_yaml_with_inheritance(path), overrides)
+    cfg = from_dict(data, TrainConfig, source=str(path))
+    return resolve_paths(cfg, Path(path).resolve().parent)
+
+
+def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
+    """``--set`` overrides on a raw config mapping; integer parts index lists."""
+    out = copy.deepcopy(data)
+    for text in overrides:
+        keys, value = parse_override(text)
+        node: Any = out
+        for i, part in enumerate(keys):
+            last = i == len(keys) - 1
+            where = ".".join(keys[: i + 1])
+            if isinstance(node, list):
+                if not part.isdigit() or int(part) > len(node):
+                    raise ConfigError("--set", where, f"list index out of range (the list has {len(node)} items)")
+                idx = int(part)
+                if idx == len(node):
+                    node.append({})
+                if last:
+                    node[idx] = value
+                else:
+                    if node[idx] is None:
+                        node[idx] = {}
+                    node = node[idx]
+            elif isinstance(node, dict):
+                if last:
+                    node[part] = value
+                else:
+                    if node.get(part) is None:
+                        node[part] = {}
+                    node = node[part]
+            else:
+                raise ConfigError("--set", ".".join(keys[:i]), "is not a section, cannot set a key inside it")
+    return out
+
+
+__all__ = [
+    "AugmentSettings",
+    "apply_overrides",
+    "ConfigError",
+    "DATASET_KINDS",
+    "DataConfig",
+    "DatasetConfig",
+    "LrFindConfig",
+    "ModelSettings",
+    "OptimConfig",
+    "StageConfig",
+    "TASK_NAMES",
+    "TrainConfig",
+    "load_train_config",
+    "resolve_paths",
+]

@@ -1,0 +1,396 @@
+"""The staged trainer: mixing loader, AdamW + per-group 1cycle, freeze/unfreeze, validation, checkpoints, resume.
+
+A run folder holds config.yaml (the resolved config), last.pt (resumable), optionally epoch_NNN.pt, best.pt
+(lowest validation loss proxy: body phi MAE when there is one, else MPJPE, else train loss), metrics.jsonl,
+protocol.md and tensorboard/ (event files).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from pedrec.codecs import decode_joints_2d, decode_joints_3d, decode_orientation
+from pedrec.config import dump_yaml, to_dict
+from pedrec.eval.metrics import mpjpe, orientation_metrics, pck, visibility_accuracy
+from pedrec.geometry import allocentric_to_camera_phi
+from pedrec.nn import PedRecLoss, build_model
+from pedrec.nn import checkpoint as model_checkpoint
+from pedrec.nn.losses import BATCH_SHAPES
+from pedrec.train import distributed as dist_utils
+from pedrec.train.checkpoint import read_train_state, save_train_state, set_rng_state
+from pedrec.train.config import TrainConfig
+from pedrec.train.data import TrainData, build_train_data, build_val_loader, mask_tasks
+from pedrec.train.optim import OneCycle, build_optimizer, set_backbone_frozen, set_train_mode
+from pedrec.train.protocol import atomic_write_text, render_protocol
+from pedrec.train.schedule import EpochPlan, epoch_plans
+
+
+class TrainModule(nn.Module):
+    """Model and loss in one module, so DDP also all-reduces the loss's learnable sigmas."""
+
+    def __init__(self, model: nn.Module, loss: PedRecLoss) -> None:
+        super().__init__()
+        self.model, self.loss = model, loss
+
+    def forward(self, images: torch.Tensor, targets: dict[str, torch.Tensor], autocast: Callable):
+        with autocast():
+            outputs = self.model(images)
+        return self.loss(outputs, targets)
+
+
+def resolve_device(name: str, local_rank: int = 0) -> torch.device:
+    if name == "auto":
+        return torch.device(f"cuda:{local_rank}") if torch.cuda.is_available() else torch.device("cpu")
+    if name.startswith("cuda") and not torch.cuda.is_available():
+        raise ValueError(f"device: {name!r} requested but CUDA is not available")
+    return torch.device(f"cuda:{local_rank}" if name == "cuda" else name)
+
+
+def autocast_factory(precision: str, device: torch.device) -> Callable[[], contextlib.AbstractContextManager]:
+    """fp32: no autocast; bf16: bf16 autocast (CPU and GPU); amp: fp16 autocast on CUDA (bf16 on CPU)."""
+    if precision == "fp32":
+        return contextlib.nullcontext
+    dtype = torch.float16 if precision == "amp" and device.type == "cuda" else torch.bfloat16
+    return lambda: torch.autocast(device.type, dtype=dtype)
+
+
+def to_device(batch: dict[str, torch.Tensor], device: torch.device, channels_last: bool) -> dict[str, torch.Tensor]:
+    out = {k: v.to(device, non_blocking=True) for k, v in batch.items()}
+    if channels_last:
+        out["image"] = out["image"].contiguous(memory_format=torch.channels_last)
+    return out
+
+
+def _atomic_jsonl(path: Path, rows: list[dict]) -> None:
+    atomic_write_text(path, "".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
+
+
+class Trainer:
+    """Builds everything from a :class:`TrainConfig`; :meth:`fit` trains the remaining epochs."""
+
+    def __init__(self, cfg: TrainConfig, out_dir: str | Path | None = None, resume: bool = False,
+                 stop_after: int | None = None, log: Callable[[str], None] = print) -> None:
+        self.cfg = cfg
+        self.out = Path(out_dir or cfg.out)
+        self.stop_after = stop_after  # stop after this many epochs in this call (tests, time-boxing)
+        self.log = log
+        if cfg.threads:
+            torch.set_num_threads(cfg.threads)
+        probe = resolve_device(cfg.device)
+        self.dist = dist_utils.init_distributed(probe.type)
+        self.device = resolve_device(cfg.device, self.dist.local_rank)
+        if self.device.type == "cuda":
+            torch.cuda.set_device(self.device)
+        self.autocast = autocast_factory(cfg.precision, self.device)
+        torch.manual_seed(cfg.seed)  # identical initial weights on every rank
+        self.model_config = cfg.model.model_config()
+        self.model = build_model(self.model_config)
+        if cfg.init_checkpoint:
+            data = model_checkpoint.read(cfg.init_checkpoint)
+            try:
+                self.model.load_state_dict(data["model_state"])
+            except RuntimeError as exc:
+                raise ValueError(f"init_checkpoint {cfg.init_checkpoint}: weights do not fit: {exc}") from None
+        self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
+        mf = torch.channels_last if cfg.channels_last else torch.contiguous_format
+        self.model.to(self.device, memory_format=mf)
+        self.loss.to(self.device)
+        self.module = TrainModule(self.model, self.loss)
+        o = cfg.optim
+        self.optimizer = build_optimizer(self.model, self.loss.parameters(), o.weight_decay, o.betas, o.eps)
+        self.scaler = torch.amp.GradScaler("cuda") if cfg.precision == "amp" and self.device.type == "cuda" else None
+        pin = self.device.type == "cuda"
+        size = self.model_config.input_size
+        self.train_data: TrainData = build_train_data(cfg.data, size, cfg.augment, cfg.seed, cfg.orientation_frame,
+                                                      self.dist.rank, self.dist.world, pin)
+        self.val = build_val_loader(cfg.data, size, cfg.orientation_frame, pin) if self.dist.is_main else None
+        self.plans: list[EpochPlan] = epoch_plans(cfg.stages)
+        bs = cfg.data.batch_size
+        n = len(self.train_data.sampler)
+        self.steps_per_epoch = n // bs if cfg.data.drop_last else math.ceil(n / bs)
+        self.history: list[dict[str, Any]] = []
+        self.start_epoch = 0
+        self.scheduler: OneCycle | None = None
+        self._phase_key: tuple | None = None
+        self._ddp: nn.Module | None = None
+        self._tb = None
+        self.global_step = 0
+        if resume:
+            self._resume()
+        elif self.dist.is_main:
+            self.out.mkdir(parents=True, exist_ok=True)
+            atomic_write_text(self.out / "config.yaml", dump_yaml(cfg))
+
+    # --- state ------------------------------------------------------------------------------------
+    def _resume(self) -> None:
+        path = self.out / "last.pt"
+        data = read_train_state(path)
+        extra = data["extra"]
+        saved_model = extra["config"].get("model")
+        if saved_model != to_dict(self.cfg.model):
+            raise ValueError(f"{path}: the checkpoint's model config differs from the config given for --resume")
+        self.model.load_state_dict(data["model_state"])
+        self.loss.load_state_dict(extra["loss"])
+        self.optimizer.load_state_dict(extra["optimizer"])
+        if self.scaler is not None and extra.get("scaler"):
+            self.scaler.load_state_dict(extra["scaler"])
+        self.start_epoch = int(extra["epoch"])
+        self.history = list(extra["history"])
+        self.global_step = self.start_epoch * self.steps_per_epoch
+        if self.start_epoch < len(self.plans) and extra.get("scheduler"):
+            plan = self.plans[self.start_epoch]
+            if plan.phase_epoch > 0:  # mid-phase: continue the saved 1cycle
+                self._enter_phase(plan)
+                self.scheduler.load_state_dict(extra["scheduler"])
+        set_rng_state(extra["rng"])
+        self.log(f"resumed from {path} at epoch {self.start_epoch}")
+
+    def _save(self, next_epoch: int, best: bool) -> None:
+        if not self.dist.is_main:
+            return
+        kw = dict(epoch=next_epoch, optimizer=self.optimizer, scheduler=self.scheduler, loss=self.loss,
+                  config=to_dict(self.cfg), history=self.history, scaler=self.scaler)
+        save_train_state(self.out / "last.pt", self.model, self.model_config, **kw)
+        if self.cfg.keep_epoch_checkpoints:
+            save_train_state(self.out / f"epoch_{next_epoch - 1:03d}.pt", self.model, self.model_config, **kw)
+        if best:
+            save_train_state(self.out / "best.pt", self.model, self.model_config, **kw)
+
+    # --- phases -----------------------------------------------------------------------------------
+    def _enter_phase(self, plan: EpochPlan) -> None:
+        """Freeze/unfreeze, (re)wrap DDP and start the phase's 1cycle."""
+        set_backbone_frozen(self.model, plan.frozen)
+        if self.dist.enabled:
+            from torch.nn.parallel import DistributedDataParallel as DDP
+
+            ids = [self.device.index] if self.device.type == "cuda" else None
+            self._ddp = DDP(self.module, device_ids=ids, find_unused_parameters=True)
+        else:
+            self._ddp = self.module
+        o = self.cfg.optim
+        total = plan.phase_epochs * self.steps_per_epoch
+        self.scheduler = OneCycle(self.optimizer, dict(plan.max_lrs), total, o.pct_start, o.div_factor,
+                                  o.final_div_factor, step_count=plan.phase_epoch * self.steps_per_epoch)
+        self._phase_key = plan.phase_key
+
+    # --- loops ------------------------------------------------------------------------------------
+    def train_epoch(self, plan: EpochPlan) -> dict[str, float]:
+        if self._phase_key != plan.phase_key:
+            self._enter_phase(plan)
+        assert self.scheduler is not None and self._ddp is not None
+        set_train_mode(self.model, plan.frozen, self.cfg.optim.freeze_bn)
+        self.train_data.sampler.set_epoch(plan.epoch, self.train_data.stage_weights(plan.datasets))
+        sums: dict[str, float] = {}
+        counts: dict[str, int] = {}
+        params = [p for g in self.optimizer.param_groups for p in g["params"]]
+        for i, batch in enumerate(self.train_data.loader):
+            if i >= self.steps_per_epoch:
+                break
+            batch = mask_tasks(to_device(batch, self.device, self.cfg.channels_last), plan.tasks)
+            targets = {k: batch[k] for k in BATCH_SHAPES}
+            total, logs = self._ddp(batch["image"], targets, self.autocast)
+            self.optimizer.zero_grad(set_to_none=True)
+            if self.scaler is not None:
+                self.scaler.scale(total).backward()
+                self.scaler.unscale_(self.optimizer)
+            else:
+                total.backward()
+            if self.cfg.optim.grad_clip:
+                torch.nn.utils.clip_grad_norm_([p for p in params if p.grad is not None], self.cfg.optim.grad_clip)
+            if self.scaler is not None:
+                self.scaler.step(self.optimizer)
+                self.scaler.update()
+            else:
+                self.optimizer.step()
+            self.scheduler.step()
+            self.global_step += 1
+            for k, v in logs.items():
+                sums[k] = sums.get(k, 0.0) + v
+                counts[k] = counts.get(k, 0) + 1
+            if self._tb is not None and self.global_step % self.cfg.log_every == 0:
+                for k, v in logs.items():
+                    self._tb.add_scalar(f"train/{k}", v, self.global_step)
+                for g in self.optimizer.param_groups:
+                    self._tb.add_scalar(f"lr/{g['name']}", g["lr"], self.global_step)
+        keys = dist_utils_keys(sums, self.dist)
+        flat = {f"s/{k}": sums.get(k, 0.0) for k in keys} | {f"n/{k}": float(counts.get(k, 0)) for k in keys}
+        flat = dist_utils.all_reduce_mean(flat, self.dist)  # mean of sums / mean of counts = pooled mean
+        return {k: flat[f"s/{k}"] / flat[f"n/{k}"] for k in keys if flat[f"n/{k}"] > 0}
+
+    @torch.no_grad()
+    def predict_val(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """Run the model over the validation loader -> (predictions, labels) as numpy arrays."""
+        assert self.val is not None
+        self.model.eval()
+        preds: dict[str, list] = {k: [] for k in ("joints_2d", "joints_3d", "visibility", "orientation")}
+        labels: dict[str, list] = {}
+        for batch in self.val[2]:
+            images = to_device({"image": batch["image"]}, self.device, self.cfg.channels_last)["image"]
+            with self.autocast():
+                out = self.model(images)
+            for k in preds:
+                preds[k].append(getattr(out, k).float().cpu().numpy())
+            for k, v in batch.items():
+                if k != "image":
+                    labels.setdefault(k, []).append(v.numpy())
+        return ({k: np.concatenate(v) for k, v in preds.items()}, {k: np.concatenate(v) for k, v in labels.items()})
+
+    def validate(self) -> dict[str, float | None]:
+        if self.val is None:
+            return {}
+        pred, lab = self.predict_val()
+        h, w = self.model_config.input_size
+        return validation_metrics(pred, lab, self.val[0], (w, h), self.cfg.orientation_frame)
+
+    def fit(self) -> list[dict[str, Any]]:
+        """Train from the start (or resume) epoch to the end of the schedule; returns the history."""
+        if self.dist.is_main and self.cfg.tensorboard:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self._tb = SummaryWriter(str(self.out / "tensorboard"))
+        done = 0
+        try:
+            for plan in self.plans[self.start_epoch:]:
+                if self.stop_after is not None and done >= self.stop_after:
+                    break
+                t0 = time.perf_counter()
+                train = self.train_epoch(plan)
+                val = self.validate() if self.dist.is_main else {}
+                in_sync = dist_utils.ranks_in_sync(self.module, self.dist)
+                seconds = time.perf_counter() - t0
+                record = {
+                    "epoch": plan.epoch, "stage": plan.stage, "cycle": plan.cycle, "phase": plan.phase,
+                    "frozen": plan.frozen, "peak_lrs": dict(plan.max_lrs), "steps": self.steps_per_epoch,
+                    "samples": self.steps_per_epoch * self.cfg.data.batch_size * self.dist.world,
+                    "seconds": round(seconds, 3), "ranks_in_sync": in_sync, "train": train, "val": val,
+                }
+                self.history.append(record)
+                self._after_epoch(plan, record)
+                done += 1
+        finally:
+            if self._tb is not None:
+                self._tb.close()
+        return self.history
+
+    def _after_epoch(self, plan: EpochPlan, record: dict[str, Any]) -> None:
+        if self.dist.is_main:
+            score = _score(record)
+            best = all(_score(h) >= score for h in self.history[:-1])
+            self._save(plan.epoch + 1, best)
+            _atomic_jsonl(self.out / "metrics.jsonl", self.history)
+            self.write_protocol()
+            if self._tb is not None:
+                for k, v in record["val"].items():
+                    if isinstance(v, (int, float)) and not isinstance(v, bool):
+                        self._tb.add_scalar(f"val/{k}", v, plan.epoch)
+                for k, v in record["train"].items():
+                    self._tb.add_scalar(f"epoch/{k}", v, plan.epoch)
+                self._tb.flush()
+            brief = {k: v for k, v in record["val"].items() if k.endswith(("body_phi_mae", "mpjpe", "pck0_2"))}
+            self.log(f"epoch {plan.epoch} {plan.stage}/{plan.phase}: loss {record['train'].get('total', 0):.4f} "
+                     f"{json.dumps(brief)} ({record['seconds']:.1f}s)")
+        dist_utils.barrier(self.dist)
+
+    def write_protocol(self) -> Path:
+        cfg = self.cfg
+        td = self.train_data
+        train_sets = [{"name": n, "kind": d.kind, "path": d.path, "samples": s, "weight": d.weight,
+                       "subsample": d.subsample} for n, s, d in zip(td.names, td.sizes, cfg.data.train, strict=True)]
+        val_sets = []
+        if self.val is not None:
+            val_sets = [{"name": n, "kind": d.kind, "path": d.path, "samples": s}
+                        for n, s, d in zip(self.val[0], self.val[1], cfg.data.val, strict=True)]
+        info = {
+            "model": f"{cfg.model.backbone}, {cfg.model.input_height}x{cfg.model.input_width}, "
+                     f"orientation loss {cfg.model.orientation_loss}",
+            "orientation frame": cfg.orientation_frame, "precision": cfg.precision,
+            "channels_last": cfg.channels_last, "device": str(self.device), "processes": self.dist.world,
+            "batch size (per process)": cfg.data.batch_size, "samples per epoch": len(td.sampler) * self.dist.world,
+            "steps per epoch": self.steps_per_epoch, "seed": cfg.seed, "weight decay": cfg.optim.weight_decay,
+            "backbone BN frozen while frozen": cfg.optim.freeze_bn, "init checkpoint": cfg.init_checkpoint or "-",
+        }
+        text = render_protocol(name=cfg.name, run_info=info, train_sets=train_sets, val_sets=val_sets,
+                               plans=self.plans, history=self.history)
+        return atomic_write_text(self.out / "protocol.md", text)
+
+    def close(self) -> None:
+        dist_utils.cleanup(self.dist)
+
+
+def dist_utils_keys(means: dict[str, float], info: dist_utils.DistInfo) -> list[str]:
+    """The union of the loss keys over all ranks (a task may be absent from one rank's batches)."""
+    keys = set(means)
+    if info.enabled:
+        import torch.distributed as dist
+
+        gathered: list[Any] = [None] * info.world
+        dist.all_gather_object(gathered, sorted(keys))
+        keys = set().union(*map(set, gathered))
+    return sorted(keys)
+
+
+def _score(record: dict[str, Any]) -> float:
+    val = record.get("val", {})
+    for suffix in ("body_phi_mae", "mpjpe"):
+        vals = [v for k, v in val.items() if k.endswith(suffix) and v is not None]
+        if vals:
+            return float(np.mean(vals))
+    return float(record["train"].get("total", math.inf))
+
+
+def validation_metrics(
+    pred: dict[str, np.ndarray], lab: dict[str, np.ndarray], names: list[str], crop_wh: tuple[int, int],
+    frame: str,
+) -> dict[str, float | None]:
+    """pedrec.eval metrics per validation source: orientation (camera frame), MPJPE, PCK, visibility."""
+    out: dict[str, float | None] = {}
+    for s, name in enumerate(names):
+        m = lab["source"] == s
+        hip, has_hip = lab["hip_position"][m].astype(np.float64), lab["has_hip_position"][m].astype(bool)
+        for part, idx in (("body", 0), ("head", 1)):
+            p = decode_orientation(pred["orientation"][m][:, idx])
+            g = decode_orientation(lab[f"{part}_orientation"][m])
+            for angle, j in (("theta", 0), ("phi", 1)):
+                valid = lab[f"has_{part}_{angle}"][m].astype(bool)
+                pv, gv = p[:, j], g[:, j]
+                if angle == "theta":
+                    met = orientation_metrics(pv, gv, valid, "theta")
+                    out[f"{name}/{part}_theta_mae"] = met["mae"]
+                    continue
+                if frame == "allocentric":  # back to the camera frame where the hip is known
+                    pv = np.where(has_hip, allocentric_to_camera_phi(pv, hip), pv)
+                    gv = np.where(has_hip, allocentric_to_camera_phi(gv, hip), gv)
+                # Both angles shift by the same ray angle, so this error is also the allocentric error.
+                met = orientation_metrics(pv, gv, valid, "phi")
+                for k in ("acc22_5", "acc45", "mae"):
+                    out[f"{name}/{part}_phi_{k}"] = met[k]
+                out[f"{name}/{part}_phi_n"] = met["n"]
+        v3 = lab["joints_3d_valid"][m].astype(bool)
+        out[f"{name}/mpjpe"] = mpjpe(decode_joints_3d(pred["joints_3d"][m]), decode_joints_3d(lab["joints_3d"][m]),
+                                     v3, joint_set="all") if v3.any() else None
+        v2 = lab["joints_2d_valid"][m].astype(bool)
+        out[f"{name}/pck0_2"] = pck(decode_joints_2d(pred["joints_2d"][m], crop_wh),
+                                    decode_joints_2d(lab["joints_2d"][m], crop_wh), v2, 0.2)
+        sup = lab["visibility_supported"][m].astype(bool)
+        out[f"{name}/visibility_acc"] = visibility_accuracy(pred["visibility"][m], lab["visibility"][m] > 0.5, sup)
+    return out
+
+
+def train(cfg: TrainConfig, out_dir: str | Path | None = None, resume: bool = False,
+          stop_after: int | None = None, log: Callable[[str], None] = print) -> list[dict[str, Any]]:
+    """Build a :class:`Trainer`, fit, clean up; -> history."""
+    trainer = Trainer(cfg, out_dir, resume, stop_after, log)
+    try:
+        return trainer.fit()
+    finally:
+        trainer.close()
