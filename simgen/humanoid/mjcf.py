@@ -411,7 +411,7 @@ class _Builder:
             "upper_arm",
             mj.mjtGeom.mjGEOM_CAPSULE,
             fromto=[0, 0, 0, 0, 0, -d.upper_arm],
-            size=[0.85 * sz.elbow, 0, 0],
+            size=[0.45 * (sz.ua_top + sz.elbow), 0, 0],
         )
         self.site(ua, f"{side}_shoulder", (0.0, 0.0, 0.0))
 
@@ -424,7 +424,7 @@ class _Builder:
             "forearm",
             mj.mjtGeom.mjGEOM_CAPSULE,
             fromto=[0, 0, 0, 0, 0, -d.forearm],
-            size=[0.85 * sz.wrist, 0, 0],
+            size=[0.45 * (sz.elbow + sz.wrist), 0, 0],
         )
         self.site(fa, f"{side}_elbow", (0.0, 0.0, 0.0))
 
@@ -470,7 +470,7 @@ class _Builder:
             "thigh",
             mj.mjtGeom.mjGEOM_CAPSULE,
             fromto=[0, 0, -0.1 * d.thigh, 0, 0, -d.thigh],
-            size=[0.85 * sz.knee, 0, 0],
+            size=[0.45 * (sz.thigh_top + sz.knee), 0, 0],
         )
         self.site(th, f"{side}_hip", (0.0, 0.0, 0.0))
 
@@ -483,7 +483,7 @@ class _Builder:
             "shin",
             mj.mjtGeom.mjGEOM_CAPSULE,
             fromto=[0, 0, 0, 0, 0, -d.shin],
-            size=[0.85 * sz.ankle, 0, 0],
+            size=[0.45 * (sz.knee + sz.ankle), 0, 0],
         )
         self.site(sh, f"{side}_knee", (0.0, 0.0, 0.0))
 
