@@ -82,7 +82,7 @@ class _Pose:
             end_sites=rig.END_SITES,
             action=action,
             name=name,
-            meta=dict(meta or {}, limits_deg=rig.LIMITS, generator=name),
+            meta=dict(meta or {}, limits_deg=rig.limits(), generator=name),
         )
 
 

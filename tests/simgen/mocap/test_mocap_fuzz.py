@@ -15,7 +15,11 @@ from simgen.mocap.errors import MocapParseError
 # FUZZ_N=3000 runs a longer, randomised campaign by hand; the default is 200 fixed examples per reader
 _N = os.environ.get("FUZZ_N")
 FUZZ = settings(
-    max_examples=int(_N or 200), deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=not _N
+    max_examples=int(_N or 200),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=not _N,
+    database=None,
 )
 TOKENS = ["{", "}", "ROOT", "JOINT", "End", "Site", "OFFSET", "CHANNELS", "3", "6", "Xrotation", "Yposition",
           "MOTION", "Frames:", "Frame", "Time:", "0", "-1", "1e400", "nan", "inf", "1e308", "x", ":bonedata",
