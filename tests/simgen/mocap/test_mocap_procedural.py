@@ -291,3 +291,16 @@ def test_trip_and_fall_walks_then_lies_prone_on_the_ground():
     assert up[-1] @ [1.0, 0.0, 0.0] > 0.99  # the body axis points forward: prone
     assert np.all(fk.positions[down][..., 2] < 0.5)
     assert ends[clip.index("Head")][-1, 0] > clip.root_translation[-1, 0] + 0.5
+
+
+@pytest.mark.parametrize("name", ["walk_circle_cw", "trip_and_fall"])
+def test_procedural_clip_bvh_round_trip(tmp_path, name):
+    from simgen.mocap.bvh import write_bvh
+
+    clip = MOTIONS[name](seed=7, duration=2.0)
+    back = read_bvh(write_bvh(clip, tmp_path / "c.bvh")).to_z_up()
+    err = np.abs(back.forward_kinematics().positions - clip.forward_kinematics().positions).max()
+    assert err < 1e-6
+    assert back.end_sites.keys() == clip.end_sites.keys()
+    for k, v in clip.end_sites.items():
+        np.testing.assert_allclose(back.end_sites[k], v, atol=1e-9)
