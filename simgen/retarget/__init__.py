@@ -95,7 +95,8 @@ def retarget_clip(
     targets = source_targets(clip.to_z_up(), resolved, human, idx)
     res = ik.solve(model, targets, iterations=iterations, first_iterations=first_iterations)
     times = idx / clip.fps
-    offsets, c = ground_offsets(res.lowest_z, times)
+    base, lift = ground_offsets(res.lowest_z, times)
+    offsets = base + lift
     qpos = res.qpos.copy()
     qpos[:, 2] += offsets
     sites = res.sites.copy()
@@ -104,7 +105,9 @@ def retarget_clip(
 
     mapped = [j for j in JOINT_NAMES if j in targets.positions]
     cols = [JOINT_NAMES.index(j) for j in mapped]
-    shift = np.array([0.0, 0.0, c])
+    # the source's own floor (base) moves the targets too; only the anti-penetration lift counts as error
+    shift = np.zeros((len(idx), 1, 3))
+    shift[:, 0, 2] = base
     tgt = np.stack([targets.positions[j] for j in mapped], axis=1) + shift
     err = np.linalg.norm(sites[:, cols] - tgt, axis=-1) * 1000.0
     uni = np.stack([targets.uniform[j] for j in mapped], axis=1) + shift
@@ -129,8 +132,9 @@ def retarget_clip(
         "per_joint_mean_error_mm": {j: float(err[:, i].mean()) for i, j in enumerate(mapped)},
         "mean_joint_error_uniform_scale_mm": float(err_uniform.mean()),
         "scale": targets.scale,
-        "ground_offset_mm": float(c * 1000.0),
-        "max_ground_lift_mm": float((offsets - c).max() * 1000.0),
+        "ground_offset_mm": float(base.mean() * 1000.0),
+        "ground_offset_range_mm": float(np.ptp(base) * 1000.0),
+        "max_ground_lift_mm": float(lift.max() * 1000.0),
         "body_forward_error_deg": float(
             _vector_angle_deg(res.pelvis[:, :, 0], targets.frames["pelvis"][:, :, 0]).mean()
         ),

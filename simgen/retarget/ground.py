@@ -1,38 +1,55 @@
 """Ground contact: a vertical offset per frame that puts the feet on z = 0 without penetration and without popping.
 
-offset(t) = c + lift(t): the constant c puts the low percentile of the per-frame lowest point (the stance frames)
-on the floor, so the source's own floor height is removed; lift(t) >= 0 removes what still penetrates. It is the
-penetration depth dilated by a max-filter of radius r and then box-blurred with radius <= r, which keeps it smooth and
-never below the depth it must remove (every blur window lies inside the dilation window of its centre).
+offset(t) = base(t) + lift(t).
+- base(t) removes the source's floor: minus a smooth floor estimate, the low percentile of the lowest body point
+  over a window of +-FLOOR_WINDOW_S (a window always holds stance frames of a walk or run; flight phases stay in
+  the air), box-blurred over the same radius. It may drift slowly (mocap floors are rarely level in the data).
+- lift(t) >= 0 removes what still penetrates (source glitches): the penetration depth dilated by a max-filter of
+  radius r and then box-blurred with radius <= r, which is smooth and never below the depth it must remove (every
+  blur window lies inside the dilation window of its centre).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-STANCE_PERCENTILE = 5.0
-SMOOTH_S = 0.15  # dilation / blur radius, seconds
+FLOOR_PERCENTILE = 10.0
+FLOOR_WINDOW_S = 0.3
+LIFT_SMOOTH_S = 0.15
 
 
-def ground_offsets(lowest_z: np.ndarray, times: np.ndarray, smooth_s: float = SMOOTH_S) -> tuple[np.ndarray, float]:
-    """Per-frame vertical offsets (T,) and the constant part c, for lowest body points ``lowest_z`` (T,) at
-    ``times`` (T,) seconds."""
+def _radius(times: np.ndarray, seconds: float) -> int:
+    dt = float(np.median(np.diff(times))) if len(times) > 1 else 1.0
+    return max(0, int(round(seconds / max(dt, 1e-9))))
+
+
+def _window(x: np.ndarray, r: int, fn) -> np.ndarray:
+    n = len(x)
+    return np.array([fn(x[max(0, i - r) : i + r + 1]) for i in range(n)])
+
+
+def ground_offsets(
+    lowest_z: np.ndarray,
+    times: np.ndarray,
+    floor_window_s: float = FLOOR_WINDOW_S,
+    lift_smooth_s: float = LIFT_SMOOTH_S,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(base, lift), each (T,), for the lowest body point ``lowest_z`` (T,) of each frame at ``times`` (T,) s;
+    the vertical offset to add to each frame is base + lift."""
     lowest_z = np.asarray(lowest_z, dtype=float)
     times = np.asarray(times, dtype=float)
     if lowest_z.size == 0:
-        return np.zeros(0), 0.0
-    c = -float(np.percentile(lowest_z, STANCE_PERCENTILE))
-    depth = np.maximum(0.0, -(lowest_z + c))
+        return np.zeros(0), np.zeros(0)
+    rf = _radius(times, floor_window_s)
+    floor = _window(lowest_z, rf, lambda w: np.percentile(w, FLOOR_PERCENTILE))
+    if rf > 0:
+        floor = _window(floor, rf, np.mean)
+    base = -floor
+    depth = np.maximum(0.0, -(lowest_z + base))
     if not np.any(depth > 0):
-        return np.full_like(lowest_z, c), c
-    dt = float(np.median(np.diff(times))) if len(times) > 1 else 1.0
-    r = max(0, int(round(smooth_s / max(dt, 1e-9))))
-    n = len(depth)
-    idx = np.arange(n)
-    dil = np.array([depth[max(0, i - r) : i + r + 1].max() for i in idx])
+        return base, np.zeros_like(base)
+    r = _radius(times, lift_smooth_s)
+    lift = _window(depth, r, np.max)
     if r > 0:
-        lift = np.array([dil[max(0, i - r) : i + r + 1].mean() for i in idx])
-        lift = np.maximum(lift, depth)  # the truncated windows at the ends stay safe too
-    else:
-        lift = dil
-    return c + lift, c
+        lift = np.maximum(_window(lift, r, np.mean), depth)
+    return base, lift

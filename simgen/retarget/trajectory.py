@@ -45,6 +45,16 @@ class Trajectory:
     def __len__(self) -> int:
         return int(self.qpos.shape[0])
 
+    def body_params(self) -> object:
+        """The BodyParams this trajectory was solved for (ValueError if it was not recorded)."""
+        from simgen.humanoid.body import BodyParams
+
+        if not self.body:
+            raise ValueError("this trajectory does not record its body parameters")
+        d = dict(self.body)
+        d["joint_limits"] = {k: (float(a), float(b)) for k, (a, b) in d.get("joint_limits", {}).items()}
+        return BodyParams(**d)
+
     def save(self, path: str | Path) -> Path:
         """Write atomically to ``path`` (.npz)."""
         path = Path(path)

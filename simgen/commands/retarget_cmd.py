@@ -1,0 +1,88 @@
+"""`simgen retarget CLIP --out TRAJ.npz --report REPORT.json`: IK retargeting of a mocap clip onto a humanoid."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+from pathlib import Path
+
+
+def add_clip_arguments(p: argparse.ArgumentParser) -> None:
+    """Options shared by `retarget` and `preview` for reading and solving a clip."""
+    p.add_argument("--rig", default="auto", help="rig map: auto (by joint names), a known rig name, or a YAML path")
+    p.add_argument(
+        "--body-seed",
+        type=int,
+        default=None,
+        help="sample the humanoid's body with this seed (default: the standard 1.75 m body)",
+    )
+    p.add_argument("--asf", default=None, help="ASF skeleton of an .amc clip (default: <subject>.asf beside it)")
+    p.add_argument("--every", type=int, default=None, help="solve every k-th clip frame (default: ~30 fps)")
+    p.add_argument("--max-frames", type=int, default=None, help="solve at most this many frames")
+    p.add_argument("--seed", type=int, default=0, help="seed of a builtin:NAME procedural motion")
+
+
+def body_for(seed: int | None) -> object:
+    from simgen.humanoid.body import BodyParams, sample_body
+
+    return BodyParams() if seed is None else sample_body(seed)
+
+
+def solve_clip(args: argparse.Namespace) -> object:
+    """Load args.clip and retarget it as the shared options say; returns the Trajectory."""
+    import numpy as np
+
+    from simgen.retarget import retarget_clip
+    from simgen.retarget.clips import load_clip
+
+    clip = load_clip(args.clip, asf=args.asf, seed=args.seed)
+    every = args.every if args.every is not None else max(1, int(round(clip.fps / 30.0)))
+    if every < 1:
+        raise ValueError(f"--every must be >= 1, got {every}")
+    frames = np.arange(0, clip.num_frames, every)
+    if args.max_frames is not None:
+        if args.max_frames < 1:
+            raise ValueError(f"--max-frames must be >= 1, got {args.max_frames}")
+        frames = frames[: args.max_frames]
+    return retarget_clip(clip, body_for(args.body_seed), rig=args.rig, frames=frames)
+
+
+def write_json_atomic(obj: object, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(obj, f, indent=2, sort_keys=True)
+            f.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("retarget", help="retarget a mocap clip (BVH, CMU AMC, builtin:NAME) onto a humanoid")
+    p.add_argument("clip", help="a .bvh or .amc file, or builtin:NAME for a procedural motion")
+    add_clip_arguments(p)
+    p.add_argument("--out", required=True, help="output trajectory (.npz)")
+    p.add_argument("--report", required=True, help="output quality report (.json)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    traj = solve_clip(args)
+    traj.save(args.out)
+    write_json_atomic(traj.report, args.report)
+    r = traj.report
+    print(
+        f"{args.clip}: rig {r['rig']}, {r['frames']} frames at {r['fps']:.1f} fps, joint error mean "
+        f"{r['mean_joint_error_mm']:.1f} / max {r['max_joint_error_mm']:.1f} mm, penetration "
+        f"{r['foot_penetration_mm']:.1f} mm, pelvis {r['pelvis_orientation_error_deg']:.2f} deg, head "
+        f"{r['head_orientation_error_deg']:.2f} deg, {r['frames_per_second']:.0f} frames/s -> {args.out}"
+    )
+    return 0

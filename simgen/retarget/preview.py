@@ -1,0 +1,98 @@
+"""Contact sheet of a retargeted trajectory: ~12 offscreen MuJoCo frames from a side-front tracking camera."""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from simgen.humanoid.body import BodyParams
+from simgen.retarget.trajectory import Trajectory
+
+#: Camera azimuth relative to the mean facing direction: in front of the person, 50 degrees to their left.
+CAMERA_SIDE_DEG = 50.0
+
+
+def _heading_deg(qpos: np.ndarray) -> float:
+    """Mean facing direction (degrees from +x towards +y) of the pelvis frames' x axes."""
+    w, x, y, z = qpos[:, 3], qpos[:, 4], qpos[:, 5], qpos[:, 6]
+    fx = 1 - 2 * (y * y + z * z)
+    fy = 2 * (x * y + w * z)
+    return math.degrees(math.atan2(float(fy.mean()), float(fx.mean())))
+
+
+def render_sheet(
+    traj: Trajectory,
+    body: BodyParams,
+    n_frames: int = 12,
+    tile: tuple[int, int] = (240, 320),
+    cols: int = 4,
+    appearance_seed: int = 0,
+) -> np.ndarray:
+    """The contact sheet as an (rows * H, cols * W, 3) uint8 BGR image; tile is (width, height) of one frame.
+
+    MUJOCO_GL must already be set (simgen.render.backend.configure_backend) before this imports mujoco."""
+    import cv2
+    import mujoco
+
+    from simgen.humanoid.appearance import sample_appearance
+    from simgen.humanoid.joints import actor_qpos_slice
+    from simgen.humanoid.mjcf import add_actor, scene_spec
+
+    if len(traj) == 0:
+        raise ValueError("empty trajectory: nothing to preview")
+    scene = scene_spec(floor=True)
+    add_actor(scene, body, sample_appearance(appearance_seed), prefix="p0/")
+    model = scene.compile()
+    data = mujoco.MjData(model)
+    sl = actor_qpos_slice(model, "p0/")
+    w, h = tile
+    pick = np.unique(np.linspace(0, len(traj) - 1, min(n_frames, len(traj))).round().astype(int))
+    rows = int(math.ceil(len(pick) / cols))
+    sheet = np.full((rows * h, cols * w, 3), 255, np.uint8)
+    cam = mujoco.MjvCamera()
+    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+    cam.azimuth = _heading_deg(traj.qpos) + CAMERA_SIDE_DEG + 180.0
+    cam.elevation = -12.0
+    cam.distance = 1.7 * body.height + 0.6
+    renderer = mujoco.Renderer(model, h, w)
+    try:
+        for k, i in enumerate(pick):
+            data.qpos[sl] = traj.qpos[i]
+            mujoco.mj_kinematics(model, data)
+            cam.lookat[:] = [traj.qpos[i, 0], traj.qpos[i, 1], 0.5 * body.height]
+            renderer.update_scene(data, camera=cam)
+            img = cv2.cvtColor(renderer.render(), cv2.COLOR_RGB2BGR)
+            frame = int(traj.frames[i]) if traj.frames is not None else int(i)
+            label = f"#{frame}  {traj.times[i]:.2f}s"
+            cv2.putText(img, label, (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 2, cv2.LINE_AA)
+            cv2.putText(img, label, (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
+            r, c = divmod(k, cols)
+            sheet[r * h : (r + 1) * h, c * w : (c + 1) * w] = img
+    finally:
+        renderer.close()
+    return sheet
+
+
+def write_png(image: np.ndarray, path: str | Path) -> Path:
+    """Write a BGR image as PNG atomically."""
+    import cv2
+
+    path = Path(path)
+    ok, buf = cv2.imencode(".png", image)
+    if not ok:
+        raise RuntimeError(f"could not encode PNG for {path}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(buf.tobytes())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
