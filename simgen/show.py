@@ -138,16 +138,20 @@ def draw_persons(image: np.ndarray, persons: list[PersonLabels], K: np.ndarray, 
     size = (int(round(w * scale)), int(round(h * scale)))
     interp = cv2.INTER_NEAREST if scale >= 1 else cv2.INTER_AREA
     img = np.ascontiguousarray(cv2.resize(image, size, interpolation=interp) if scale != 1 else image.copy())
-    thick = max(1, int(round(min(size) / 240)))
-    radius = max(2, thick + 1) << _SHIFT
+    max_thick = max(1, int(round(min(size) / 240)))
     aa = cv2.LINE_AA
-    font_scale = max(0.3, min(size) / 600)
+    # Far persons first so that near ones are drawn over them; all texts last, on top of every drawing.
+    persons = sorted(persons, key=lambda p: -float(p.joints_3d_cam[ROOT_JOINT, 2]))
     for p in persons:
         color = track_color(p.track_id)
+        # Line widths follow the person's size in the output, so small persons stay visible under the drawing.
+        person_px = float(p.bbox_full[3]) * scale if np.isfinite(p.bbox_full[3]) else float(min(size))
+        thick = int(np.clip(round(person_px / 70), 1, max_thick))
+        radius = (thick + 1) << _SHIFT
         x, y, bw, bh = p.bbox
         cv2.rectangle(img, _pt((x, y), scale), _pt((x + bw, y + bh), scale), color, thick, aa, _SHIFT)
         if np.all(np.isfinite(p.bbox_full)):  # clipped to the canvas when drawn
-            _dashed_rect(img, p.bbox_full, scale, color, thick, dash_px=6.0 * thick)
+            _dashed_rect(img, p.bbox_full, scale, color, thick, dash_px=4.0 + 3.0 * thick)
         for (a, b), c in zip(LIMBS, LIMB_COLORS, strict=True):
             if not (p.supported[a] and p.supported[b] and _drawable(p.joints_2d[a], p.joints_2d[b])):
                 continue
@@ -167,10 +171,20 @@ def draw_persons(image: np.ndarray, persons: list[PersonLabels], K: np.ndarray, 
             seg = arrow_pixels(origin, d, length, K)
             if seg is not None and _drawable(seg):
                 cv2.arrowedLine(img, _pt(seg[0], scale), _pt(seg[1], scale), c, thick + 1, aa, _SHIFT, 0.25)
+    font_scale = float(np.clip(min(size) / 900, 0.3, 0.7))
+    placed: list[tuple[int, int, int, int]] = []
+    for p in persons:
         text = f"{p.track_id} {p.action}"
-        org = (int(x * scale), max(int(y * scale) - 3, 10))
-        cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, font_scale, (0, 0, 0), thick + 2, aa)
-        cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, font_scale, color, thick, aa)
+        (tw, th), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, font_scale, 1)
+        x, y = int(p.bbox[0] * scale), int(p.bbox[1] * scale) - 3
+        # Stack labels upwards instead of writing them over each other.
+        while y - th >= 0 and any(x < bx + bw and bx < x + tw and y - th < by + bh and by < y + base
+                                  for bx, by, bw, bh in placed):
+            y -= th + base + 1
+        y = max(y, th + 1)
+        placed.append((x, y - th, tw, th + base))
+        cv2.rectangle(img, (x - 1, y - th - 1), (x + tw + 1, y + base - 1), (0, 0, 0), -1)
+        cv2.putText(img, text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, font_scale, track_color(p.track_id), 1, aa)
     return img
 
 
