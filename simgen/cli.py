@@ -8,8 +8,11 @@ from pedrec.cli_common import run
 
 #: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
 SUBCOMMANDS: list[str] = [
+    "simgen.commands.render_cmd",
     "simgen.commands.validate_cmd",
     "simgen.commands.stats_cmd",
+    "simgen.commands.retarget_cmd",
+    "simgen.commands.preview_cmd",
     "simgen.commands.show_cmd",
     "simgen.commands.export_cmd",
 ]

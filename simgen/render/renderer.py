@@ -33,7 +33,15 @@ class FrameRenderer:
         model.vis.global_.offwidth = max(int(model.vis.global_.offwidth), settings.width)
         model.vis.global_.offheight = max(int(model.vis.global_.offheight), settings.height)
         self.model = model
-        self.renderer = mujoco.Renderer(model, settings.height, settings.width)
+        try:
+            self.renderer = mujoco.Renderer(model, settings.height, settings.width)
+        except Exception as exc:  # mujoco raises FatalError/RuntimeError without a GL context
+            from simgen.render.backend import RenderBackendError
+
+            raise RenderBackendError(
+                f"cannot create an offscreen renderer ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa before "
+                "mujoco is imported (simgen.render.backend.configure_backend does it)"
+            ) from exc
         self.option = mujoco.MjvOption()
         self.option.sitegroup[:] = 0  # sites would show up in images and segmentation
         self.option.flags[mujoco.mjtVisFlag.mjVIS_LIGHT] = 0

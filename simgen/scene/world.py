@@ -57,6 +57,15 @@ def _rgb(h: float, s: float, v: float) -> tuple[float, float, float]:
     return tuple(float(c) for c in colorsys.hsv_to_rgb(h % 1.0, s, v))
 
 
+def _ground_color(rng: np.random.Generator) -> tuple[float, float, float]:
+    kind = rng.choice(["grass", "dirt", "paving"])
+    if kind == "grass":
+        return _rgb(rng.uniform(0.2, 0.33), rng.uniform(0.3, 0.6), rng.uniform(0.3, 0.55))
+    if kind == "dirt":
+        return _rgb(rng.uniform(0.06, 0.12), rng.uniform(0.2, 0.45), rng.uniform(0.3, 0.55))
+    return _rgb(rng.uniform(0, 1), rng.uniform(0, 0.08), rng.uniform(0.35, 0.6))
+
+
 def sample_environment(
     rng: np.random.Generator,
     layout: str = "street",
@@ -74,16 +83,16 @@ def sample_environment(
     azim = rng.uniform(0, 2 * np.pi)
     sun_dir = (-np.cos(elev) * np.cos(azim), -np.cos(elev) * np.sin(azim), -np.sin(elev))
     warmth = rng.uniform(-0.08, 0.1)
-    intensity = rng.uniform(0.45, 0.9)
+    intensity = rng.uniform(0.55, 1.0)
     sun_rgb = tuple(float(np.clip(intensity * (1 + k * warmth), 0, 1)) for k in (1.0, 0.3, -1.0))
-    amb = rng.uniform(0.25, 0.5)
+    amb = rng.uniform(0.3, 0.5)
     env = EnvironmentParams(
         layout=layout,
         road_width=float(rng.uniform(5.5, 9.0)),
         sidewalk_width=float(rng.uniform(2.0, 4.5)),
-        ground_rgb=_rgb(rng.uniform(0.05, 0.35), rng.uniform(0.05, 0.5), rng.uniform(0.25, 0.6)),
-        road_rgb=_rgb(rng.uniform(0, 1), rng.uniform(0, 0.08), rng.uniform(0.15, 0.35)),
-        sidewalk_rgb=_rgb(rng.uniform(0, 0.15), rng.uniform(0, 0.25), rng.uniform(0.4, 0.75)),
+        ground_rgb=_ground_color(rng),
+        road_rgb=_rgb(rng.uniform(0, 1), rng.uniform(0, 0.05), rng.uniform(0.18, 0.4)),
+        sidewalk_rgb=_rgb(rng.uniform(0.05, 0.12), rng.uniform(0, 0.15), rng.uniform(0.45, 0.75)),
         sky_top=_rgb(rng.uniform(0.55, 0.65), rng.uniform(0.1, 0.7), rng.uniform(0.5, 0.95)),
         sky_bottom=_rgb(rng.uniform(0.5, 0.7), rng.uniform(0.0, 0.2), rng.uniform(0.7, 1.0)),
         sun_dir=tuple(float(c) for c in sun_dir),
@@ -145,11 +154,13 @@ def sample_props(
 def _noise_texture(
     rng: np.random.Generator, rgb: tuple[float, float, float], size: int, grain: float, blotch: float
 ) -> np.ndarray:
+    import cv2
+
     base = np.array(rgb) * 255.0
-    fine = rng.normal(0, grain, (size, size, 1))
-    coarse = rng.normal(0, blotch, (size // 8, size // 8, 1))
-    coarse = np.kron(coarse, np.ones((8, 8, 1)))
-    img = base + fine + coarse
+    fine = cv2.GaussianBlur(rng.normal(0, grain, (size, size)).astype(np.float32), (0, 0), 0.8)[..., None]
+    coarse = rng.normal(0, blotch, (size // 8, size // 8)).astype(np.float32)
+    coarse = cv2.resize(coarse, (size, size), interpolation=cv2.INTER_CUBIC)[..., None]
+    img = base * float(1.0 + 0.08 * rng.normal()) + fine + coarse
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
@@ -184,8 +195,9 @@ def _quat_z(yaw_deg: float) -> list[float]:
     return [w, x, y, z]
 
 
-def _geom(parent, gtype, size, pos, rgba=None, material=None, quat=None, name=None):
+def _geom(parent, gtype, size, pos, rgba=None, material=None, quat=None, name=None, castshadow=True):
     g = parent.add_geom()
+    g.castshadow = castshadow  # flat ground casting onto itself only makes shadow acne
     g.type = gtype
     g.size = list(size) + [0.0] * (3 - len(size))
     g.pos = list(pos)
@@ -209,10 +221,10 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
     wb = spec.worldbody
     T = mujoco.mjtGeom
     ground = _add_texture(spec, "ground", _noise_texture(rng, env.ground_rgb, 128, 14.0, 10.0), (extent / 2,) * 2)
-    _geom(wb, T.mjGEOM_PLANE, (extent, extent, 0.1), (0, 0, 0), material=ground, name="ground")
+    _geom(wb, T.mjGEOM_PLANE, (extent, extent, 0.1), (0, 0, 0), material=ground, name="ground", castshadow=False)
     if env.layout == "street":
         road = _add_texture(spec, "road", _noise_texture(rng, env.road_rgb, 128, 9.0, 5.0), (extent / 3, 3))
-        _geom(wb, T.mjGEOM_BOX, (extent, env.road_width / 2, 0.002), (0, 0, 0.002), material=road, name="road")
+        _geom(wb, T.mjGEOM_BOX, (extent, env.road_width / 2, 0.002), (0, 0, 0.002), material=road, name="road", castshadow=False)
         walk = _add_texture(spec, "sidewalk", _tile_texture(rng, env.sidewalk_rgb, 128, 4), (extent / 1.5, 2))
         for side in (-1, 1):
             y = side * (env.road_width / 2 + env.sidewalk_width / 2)
@@ -223,10 +235,11 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
                 (0, y, SIDEWALK_HEIGHT / 2),
                 material=walk,
                 name=f"sidewalk{side:+d}",
+                castshadow=False,
             )
         for k in range(int(extent / 3)):  # dashed centre line
             x = -extent + 6 * k
-            _geom(wb, T.mjGEOM_BOX, (1.5, 0.07, 0.001), (x, 0, 0.005), rgba=(0.92, 0.92, 0.88, 1))
+            _geom(wb, T.mjGEOM_BOX, (1.5, 0.07, 0.001), (x, 0, 0.005), rgba=(0.92, 0.92, 0.88, 1), castshadow=False)
     sky = spec.add_texture()
     sky.name = "sky"
     sky.type = mujoco.mjtTexture.mjTEXTURE_SKYBOX
@@ -242,6 +255,17 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
     sun.specular = [0.1, 0.1, 0.1]
     sun.ambient = list(env.ambient_rgb)
     sun.castshadow = bool(env.shadows)
+    # Skylight: a soft fill from above and from the far side, so people facing away from the sun are not
+    # black silhouettes (MuJoCo has no global illumination).
+    for k, direction in enumerate(([0.0, 0.0, -1.0], [-env.sun_dir[0], -env.sun_dir[1], -0.5])):
+        fill = wb.add_light()
+        fill.name = f"fill{k}"
+        fill.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+        fill.dir = direction
+        fill.pos = [0, 0, 30]
+        fill.diffuse = [0.25 * c for c in env.sky_bottom] if k == 0 else [0.18, 0.18, 0.18]
+        fill.specular = [0, 0, 0]
+        fill.castshadow = False
     spec.visual.headlight.active = 0
     # Clip planes are multiples of stat.extent: pin it so near = 0.1 m and far = 400 m in every scene.
     spec.stat.extent = 20.0
