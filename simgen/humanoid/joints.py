@@ -12,7 +12,8 @@ Sign conventions (positive angle, degrees in limits):
   wrist bends towards the palm (the palms face the thighs); ankle raises the toes; toes bend up.
 - ``*_lat`` (spine, neck, head): bend towards the body's left.  ``*_abd``: limb away from the midline.
 - ``*_rot``: spine/neck/head twist towards the body's left; limbs rotate outwards (external rotation).
-- ``ankle_inv``: sole turns towards the midline.
+- ``wrist_dev``: the hand tilts towards the thumb side (forward); ``ankle_inv``: the sole turns towards
+  the midline.
 Right-side hinges use the mirrored axis of their left twin, so equal angles give mirror poses.
 """
 
