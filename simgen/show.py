@@ -67,19 +67,27 @@ def frame_records(reader: DatasetReader, index: int) -> list[int]:
 
 def person_labels(reader: DatasetReader, index: int) -> PersonLabels:
     r = reader.record(index)
-    visible = (r["persons/joint_in_frame"] & ~r["persons/joint_occluded"] & ~r["persons/joint_self_occluded"]
-               & r["persons/joint_supported"])
+    visible = (
+        r["persons/joint_in_frame"]
+        & ~r["persons/joint_occluded"]
+        & ~r["persons/joint_self_occluded"]
+        & r["persons/joint_supported"]
+    )
     return PersonLabels(
-        track_id=int(r["persons/track_id"]), action=reader.action_name(int(r["persons/action"])),
-        bbox=r["persons/bbox"].astype(np.float64), bbox_full=r["persons/bbox_full"].astype(np.float64),
-        joints_2d=r["persons/joints_2d"].astype(np.float64), joints_3d_cam=r["persons/joints_3d_cam"].astype(float),
-        visible=visible.astype(bool), supported=r["persons/joint_supported"].astype(bool),
-        body_dir=r["persons/body_dir"].astype(np.float64), head_dir=r["persons/head_dir"].astype(np.float64),
+        track_id=int(r["persons/track_id"]),
+        action=reader.action_name(int(r["persons/action"])),
+        bbox=r["persons/bbox"].astype(np.float64),
+        bbox_full=r["persons/bbox_full"].astype(np.float64),
+        joints_2d=r["persons/joints_2d"].astype(np.float64),
+        joints_3d_cam=r["persons/joints_3d_cam"].astype(float),
+        visible=visible.astype(bool),
+        supported=r["persons/joint_supported"].astype(bool),
+        body_dir=r["persons/body_dir"].astype(np.float64),
+        head_dir=r["persons/head_dir"].astype(np.float64),
     )
 
 
-def arrow_pixels(origin_mm: np.ndarray, direction: np.ndarray, length_mm: float,
-                 K: np.ndarray) -> np.ndarray | None:
+def arrow_pixels(origin_mm: np.ndarray, direction: np.ndarray, length_mm: float, K: np.ndarray) -> np.ndarray | None:
     """(2, 2) pixels of the 3D segment origin -> origin + length * direction (camera frame) projected through K.
 
     The segment is cut where it would pass behind the camera; None when its origin is behind the camera.
@@ -109,8 +117,9 @@ def _dim(color: tuple[int, int, int], f: float = 0.45) -> tuple[int, int, int]:
     return tuple(int(c * f) for c in color)
 
 
-def _dashed_rect(img: np.ndarray, box: np.ndarray, scale: float, color: tuple[int, int, int], thickness: int,
-                 dash_px: float) -> None:
+def _dashed_rect(
+    img: np.ndarray, box: np.ndarray, scale: float, color: tuple[int, int, int], thickness: int, dash_px: float
+) -> None:
     import cv2
 
     # Clip to just outside the canvas: sides beyond it stay invisible, and no dashes are spent off-image.
@@ -156,8 +165,15 @@ def draw_persons(image: np.ndarray, persons: list[PersonLabels], K: np.ndarray, 
             if not (p.supported[a] and p.supported[b] and _drawable(p.joints_2d[a], p.joints_2d[b])):
                 continue
             both = p.visible[a] and p.visible[b]
-            cv2.line(img, _pt(p.joints_2d[a], scale), _pt(p.joints_2d[b], scale), c if both else _dim(c),
-                     thick if both else max(1, thick // 2), aa, _SHIFT)
+            cv2.line(
+                img,
+                _pt(p.joints_2d[a], scale),
+                _pt(p.joints_2d[b], scale),
+                c if both else _dim(c),
+                thick if both else max(1, thick // 2),
+                aa,
+                _SHIFT,
+            )
         for j, c in enumerate(JOINT_COLORS):
             if not (p.supported[j] and _drawable(p.joints_2d[j])):
                 continue
@@ -166,8 +182,10 @@ def draw_persons(image: np.ndarray, persons: list[PersonLabels], K: np.ndarray, 
             else:
                 cv2.circle(img, _pt(p.joints_2d[j], scale), radius, _dim(c, 0.7), 1, aa, _SHIFT)
         head = p.joints_3d_cam[[JOINT_INDEX["head_lower"], JOINT_INDEX["head_upper"]]].mean(axis=0)
-        for origin, d, length, c in ((p.joints_3d_cam[ROOT_JOINT], p.body_dir, BODY_ARROW_MM, BODY_ARROW_COLOR),
-                                     (head, p.head_dir, HEAD_ARROW_MM, HEAD_ARROW_COLOR)):
+        for origin, d, length, c in (
+            (p.joints_3d_cam[ROOT_JOINT], p.body_dir, BODY_ARROW_MM, BODY_ARROW_COLOR),
+            (head, p.head_dir, HEAD_ARROW_MM, HEAD_ARROW_COLOR),
+        ):
             seg = arrow_pixels(origin, d, length, K)
             if seg is not None and _drawable(seg):
                 cv2.arrowedLine(img, _pt(seg[0], scale), _pt(seg[1], scale), c, thick + 1, aa, _SHIFT, 0.25)
@@ -178,8 +196,9 @@ def draw_persons(image: np.ndarray, persons: list[PersonLabels], K: np.ndarray, 
         (tw, th), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, font_scale, 1)
         x, y = int(p.bbox[0] * scale), int(p.bbox[1] * scale) - 3
         # Stack labels upwards instead of writing them over each other.
-        while y - th >= 0 and any(x < bx + bw and bx < x + tw and y - th < by + bh and by < y + base
-                                  for bx, by, bw, bh in placed):
+        while y - th >= 0 and any(
+            x < bx + bw and bx < x + tw and y - th < by + bh and by < y + base for bx, by, bw, bh in placed
+        ):
             y -= th + base + 1
         y = max(y, th + 1)
         placed.append((x, y - th, tw, th + base))

@@ -41,6 +41,8 @@ def run_usd(args: argparse.Namespace) -> int:
     if not str(args.out).endswith((".usda", ".usd", ".usdc")):
         raise ValueError(f"--out must end in .usda, .usd or .usdc, got {args.out}")
     r = export_usd(args.dataset, args.scene, args.out)
-    print(f"wrote {r.path}: scene {r.scene_id}, {r.frames} frames (time codes {r.time_codes[0]}..{r.time_codes[1]} "
-          f"at {r.fps:g} fps), tracks {', '.join(map(str, r.tracks)) or 'none'}")
+    print(
+        f"wrote {r.path}: scene {r.scene_id}, {r.frames} frames (time codes {r.time_codes[0]}..{r.time_codes[1]} "
+        f"at {r.fps:g} fps), tracks {', '.join(map(str, r.tracks)) or 'none'}"
+    )
     return 0

@@ -25,12 +25,25 @@ from simgen.export.common import atomic_write_bytes, frame_locations, image_exte
 
 #: The COCO person skeleton (limbs between keypoints), by name; written 1-based as COCO does.
 COCO_SKELETON_NAMES: tuple[tuple[str, str], ...] = (
-    ("left_ankle", "left_knee"), ("left_knee", "left_hip"), ("right_ankle", "right_knee"),
-    ("right_knee", "right_hip"), ("left_hip", "right_hip"), ("left_shoulder", "left_hip"),
-    ("right_shoulder", "right_hip"), ("left_shoulder", "right_shoulder"), ("left_shoulder", "left_elbow"),
-    ("right_shoulder", "right_elbow"), ("left_elbow", "left_wrist"), ("right_elbow", "right_wrist"),
-    ("left_eye", "right_eye"), ("nose", "left_eye"), ("nose", "right_eye"), ("left_eye", "left_ear"),
-    ("right_eye", "right_ear"), ("left_ear", "left_shoulder"), ("right_ear", "right_shoulder"),
+    ("left_ankle", "left_knee"),
+    ("left_knee", "left_hip"),
+    ("right_ankle", "right_knee"),
+    ("right_knee", "right_hip"),
+    ("left_hip", "right_hip"),
+    ("left_shoulder", "left_hip"),
+    ("right_shoulder", "right_hip"),
+    ("left_shoulder", "right_shoulder"),
+    ("left_shoulder", "left_elbow"),
+    ("right_shoulder", "right_elbow"),
+    ("left_elbow", "left_wrist"),
+    ("right_elbow", "right_wrist"),
+    ("left_eye", "right_eye"),
+    ("nose", "left_eye"),
+    ("nose", "right_eye"),
+    ("left_eye", "left_ear"),
+    ("right_eye", "right_ear"),
+    ("left_ear", "left_shoulder"),
+    ("right_ear", "right_shoulder"),
 )
 CATEGORY_ID = 1
 DEFAULT_JSON = Path("coco") / "person_keypoints.json"
@@ -46,8 +59,9 @@ class CocoExportResult:
     images_written: int
 
 
-def keypoint_flags(in_frame: np.ndarray, occluded: np.ndarray, self_occluded: np.ndarray,
-                   supported: np.ndarray) -> np.ndarray:
+def keypoint_flags(
+    in_frame: np.ndarray, occluded: np.ndarray, self_occluded: np.ndarray, supported: np.ndarray
+) -> np.ndarray:
     """COCO visibility flags (..., J) int: 2 visible, 1 labelled but hidden, 0 outside the image / unlabelled."""
     labelled = np.asarray(in_frame, bool) & np.asarray(supported, bool)
     hidden = np.asarray(occluded, bool) | np.asarray(self_occluded, bool)
@@ -80,16 +94,36 @@ def build_coco(reader: DatasetReader, file_names: list[str]) -> dict:
     if len(file_names) != len(width):
         raise ValueError(f"{reader.root}: {len(width)} frames but {len(file_names)} file names")
     images = [
-        {"id": int(f) + 1, "file_name": file_names[f], "width": int(width[f]), "height": int(height[f]),
-         "scene_id": int(scene[f]), "frame_index": int(frame_index[f])}
+        {
+            "id": int(f) + 1,
+            "file_name": file_names[f],
+            "width": int(width[f]),
+            "height": int(height[f]),
+            "scene_id": int(scene[f]),
+            "frame_index": int(frame_index[f]),
+        }
         for f in range(len(width))
     ]
 
-    p = {name: reader.read_field(f"persons/{name}") for name in (
-        "frame", "track_id", "bbox", "bbox_full", "joints_2d", "joints_3d_cam", "joint_in_frame", "joint_occluded",
-        "joint_self_occluded", "joint_supported", "body_orientation", "head_orientation", "action")}
-    flags = keypoint_flags(p["joint_in_frame"], p["joint_occluded"], p["joint_self_occluded"],
-                           p["joint_supported"])
+    p = {
+        name: reader.read_field(f"persons/{name}")
+        for name in (
+            "frame",
+            "track_id",
+            "bbox",
+            "bbox_full",
+            "joints_2d",
+            "joints_3d_cam",
+            "joint_in_frame",
+            "joint_occluded",
+            "joint_self_occluded",
+            "joint_supported",
+            "body_orientation",
+            "head_orientation",
+            "action",
+        )
+    }
+    flags = keypoint_flags(p["joint_in_frame"], p["joint_occluded"], p["joint_self_occluded"], p["joint_supported"])
     mebow = phi_to_mebow(p["body_orientation"][:, 1].astype(np.float64))
     coco_idx = list(COCO17_TO_PEDREC)
     annotations = []
@@ -99,31 +133,37 @@ def build_coco(reader: DatasetReader, file_names: list[str]) -> dict:
         kp = np.concatenate([np.where(v[coco_idx, None] > 0, uv[coco_idx], 0.0), v[coco_idx, None]], axis=1)
         box = p["bbox"][i].astype(np.float64)
         f = int(p["frame"][i])
-        annotations.append({
-            "id": i + 1,
-            "image_id": f + 1,
-            "category_id": CATEGORY_ID,
-            "iscrowd": 0,
-            "keypoints": [round(float(x), 3) if k % 3 < 2 else int(x) for k, x in enumerate(kp.ravel())],
-            "num_keypoints": int(np.count_nonzero(v[coco_idx])),
-            "bbox": _round(box, 3),
-            "area": round(float(box[2] * box[3]), 3),
-            "bbox_full": _round(p["bbox_full"][i], 3),
-            "pedrec_keypoints": [[round(float(x), 3), round(float(y), 3), int(vv)]
-                                 for (x, y), vv in zip(uv, v, strict=True)],
-            "joints_3d_cam": _round(p["joints_3d_cam"][i], 2),
-            "body_orientation": _round(p["body_orientation"][i], 4),
-            "head_orientation": _round(p["head_orientation"][i], 4),
-            "mebow_orientation": round(float(mebow[i]), 4),
-            "track_id": int(p["track_id"][i]),
-            "scene_id": int(scene[f]),
-            "action": reader.action_name(int(p["action"][i])),
-        })
+        annotations.append(
+            {
+                "id": i + 1,
+                "image_id": f + 1,
+                "category_id": CATEGORY_ID,
+                "iscrowd": 0,
+                "keypoints": [round(float(x), 3) if k % 3 < 2 else int(x) for k, x in enumerate(kp.ravel())],
+                "num_keypoints": int(np.count_nonzero(v[coco_idx])),
+                "bbox": _round(box, 3),
+                "area": round(float(box[2] * box[3]), 3),
+                "bbox_full": _round(p["bbox_full"][i], 3),
+                "pedrec_keypoints": [
+                    [round(float(x), 3), round(float(y), 3), int(vv)] for (x, y), vv in zip(uv, v, strict=True)
+                ],
+                "joints_3d_cam": _round(p["joints_3d_cam"][i], 2),
+                "body_orientation": _round(p["body_orientation"][i], 4),
+                "head_orientation": _round(p["head_orientation"][i], 4),
+                "mebow_orientation": round(float(mebow[i]), 4),
+                "track_id": int(p["track_id"][i]),
+                "scene_id": int(scene[f]),
+                "action": reader.action_name(int(p["action"][i])),
+            }
+        )
     gen = reader.manifest.get("generator", {})
     return {
-        "info": {"description": f"PedRec dataset {reader.root.name} exported by simgen export coco",
-                 "generator": gen, "schema_version": reader.manifest.get("schema_version"),
-                 "created": reader.manifest.get("created")},
+        "info": {
+            "description": f"PedRec dataset {reader.root.name} exported by simgen export coco",
+            "generator": gen,
+            "schema_version": reader.manifest.get("schema_version"),
+            "created": reader.manifest.get("created"),
+        },
         "licenses": [],
         "images": images,
         "annotations": annotations,
@@ -156,8 +196,12 @@ def _write_images(reader: DatasetReader, images_dir: Path, file_names: list[str]
     return written
 
 
-def export_coco(root: str | os.PathLike, out: str | os.PathLike | None = None,
-                images_dir: str | os.PathLike | None = None, write_images: bool = True) -> CocoExportResult:
+def export_coco(
+    root: str | os.PathLike,
+    out: str | os.PathLike | None = None,
+    images_dir: str | os.PathLike | None = None,
+    write_images: bool = True,
+) -> CocoExportResult:
     """Export the dataset at `root` as COCO keypoints JSON `out` (default ROOT/coco/person_keypoints.json).
 
     The frames' images are written unchanged (PNG or JPEG as stored) into `images_dir` (default
@@ -174,5 +218,6 @@ def export_coco(root: str | os.PathLike, out: str | os.PathLike | None = None,
         reader.close()
     out_path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out_path, json.dumps(coco, separators=(",", ":")) + "\n")
-    return CocoExportResult(out_path, img_dir if write_images else None, len(coco["images"]),
-                            len(coco["annotations"]), written)
+    return CocoExportResult(
+        out_path, img_dir if write_images else None, len(coco["images"]), len(coco["annotations"]), written
+    )

@@ -166,7 +166,10 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
         world = UsdGeom.Xform.Define(stage, "/World")
         stage.SetDefaultPrim(world.GetPrim())
         stage.GetRootLayer().customLayerData = {
-            "pedrec:dataset": dataset_name, "pedrec:sceneId": int(scene_id), "pedrec:fps": fps}
+            "pedrec:dataset": dataset_name,
+            "pedrec:sceneId": int(scene_id),
+            "pedrec:fps": fps,
+        }
 
         cam = UsdGeom.Camera.Define(stage, "/World/Camera")
         cam.CreateClippingRangeAttr(Gf.Vec2f(0.05, 1000.0))
@@ -190,8 +193,7 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
             skel_root.GetPrim().CreateAttribute("pedrec:trackId", Sdf.ValueTypeNames.Int).Set(track)
             skel = UsdSkel.Skeleton.Define(stage, f"{base}/Skeleton")
             skel.CreateJointsAttr(paths)
-            skel.GetPrim().CreateAttribute("pedrec:jointIndices", Sdf.ValueTypeNames.IntArray).Set(
-                Vt.IntArray(order))
+            skel.GetPrim().CreateAttribute("pedrec:jointIndices", Sdf.ValueTypeNames.IntArray).Set(Vt.IntArray(order))
             anim = UsdSkel.Animation.Define(stage, f"{base}/Animation")
             anim.CreateJointsAttr(paths)
             UsdSkel.BindingAPI.Apply(skel.GetPrim()).CreateAnimationSourceRel().SetTargets([anim.GetPath()])
@@ -204,8 +206,11 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
             curves.SetWidthsInterpolation(UsdGeom.Tokens.constant)
             action_attr = skel_root.GetPrim().CreateAttribute("pedrec:action", Sdf.ValueTypeNames.String)
             vis = skel_root.CreateVisibilityAttr()
-            translations, rotations, scales = anim.CreateTranslationsAttr(), anim.CreateRotationsAttr(), \
-                anim.CreateScalesAttr()
+            translations, rotations, scales = (
+                anim.CreateTranslationsAttr(),
+                anim.CreateRotationsAttr(),
+                anim.CreateScalesAttr(),
+            )
             identity_rot = Vt.QuatfArray([Gf.Quatf(1.0, 0.0, 0.0, 0.0)] * NUM_JOINTS)
             scales.Set(Vt.Vec3hArray([Gf.Vec3h(1.0, 1.0, 1.0)] * NUM_JOINTS))
             rotations.Set(identity_rot)
@@ -237,8 +242,14 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
     finally:
         if tmp.exists():
             tmp.unlink()
-    return UsdExportResult(out, int(scene_id), len(frames), tuple(sorted(int(t) for t in np.unique(tracks))), fps,
-                           (int(min(times)), int(max(times))))
+    return UsdExportResult(
+        out,
+        int(scene_id),
+        len(frames),
+        tuple(sorted(int(t) for t in np.unique(tracks))),
+        fps,
+        (int(min(times)), int(max(times))),
+    )
 
 
 def _translation(Gf, p: np.ndarray):  # noqa: ANN001, ANN202 - pxr types are imported lazily

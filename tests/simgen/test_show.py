@@ -41,8 +41,8 @@ def test_size_and_joints_marked(dataset: Path, tmp_path: Path, scale: float) -> 
         for (u, v), inside in zip(rec["persons/joints_2d"], rec["persons/joint_in_frame"], strict=True):
             if inside:
                 x, y = int(u * scale), int(v * scale)
-                assert changed[max(y - 1, 0):y + 2, max(x - 1, 0):x + 2].any(), (i, u, v)
-    assert not changed[int(140 * scale):, int(150 * scale):].any()  # the empty corner stays untouched
+                assert changed[max(y - 1, 0) : y + 2, max(x - 1, 0) : x + 2].any(), (i, u, v)
+    assert not changed[int(140 * scale) :, int(150 * scale) :].any()  # the empty corner stays untouched
 
 
 def test_visible_joints_filled_hidden_hollow(dataset: Path, tmp_path: Path) -> None:
@@ -61,14 +61,15 @@ def test_body_arrow_is_the_projected_3d_direction(dataset: Path, tmp_path: Path)
     rec = DatasetReader(dataset).record(0)
     hip = rec["persons/joints_3d_cam"][ROOT_JOINT].astype(float)
     seg = arrow_pixels(hip, rec["persons/body_dir"], BODY_ARROW_MM, rec["frames/K"])
-    np.testing.assert_allclose(seg, project(np.stack([hip, hip + BODY_ARROW_MM * rec["persons/body_dir"]]),
-                                            rec["frames/K"]), atol=1e-6)
+    np.testing.assert_allclose(
+        seg, project(np.stack([hip, hip + BODY_ARROW_MM * rec["persons/body_dir"]]), rec["frames/K"]), atol=1e-6
+    )
     assert seg[1, 0] - seg[0, 0] > 20  # track 0 faces image-right
     out = tmp_path / "f.png"
     show(dataset, 0, out, scale=2.0)
     img = read_image_file(str(out)).astype(int)
     tip = seg[1] * 2.0
-    patch = img[int(tip[1]) - 2:int(tip[1]) + 3, int(tip[0]) - 2:int(tip[0]) + 3]
+    patch = img[int(tip[1]) - 2 : int(tip[1]) + 3, int(tip[0]) - 2 : int(tip[0]) + 3]
     assert (np.abs(patch - np.array(BODY_ARROW_COLOR)).sum(axis=-1) < 60).any()
 
 
@@ -97,10 +98,18 @@ def test_points_behind_the_camera_are_skipped() -> None:
     uv = np.full((26, 2), 50.0)
     uv[3] = (1e12, -1e12)  # a joint next to the camera plane projects absurdly far
     uv[4] = (np.nan, np.nan)
-    p = PersonLabels(track_id=2, action="walk", bbox=np.array([40.0, 40.0, 20.0, 20.0]),
-                     bbox_full=np.array([-1e9, 40.0, 2e9, 20.0]), joints_2d=uv, joints_3d_cam=np.full((26, 3), 3000.0),
-                     visible=np.ones(26, bool), supported=np.ones(26, bool), body_dir=np.array([1.0, 0, 0]),
-                     head_dir=np.array([0, 0, -1.0]))
+    p = PersonLabels(
+        track_id=2,
+        action="walk",
+        bbox=np.array([40.0, 40.0, 20.0, 20.0]),
+        bbox_full=np.array([-1e9, 40.0, 2e9, 20.0]),
+        joints_2d=uv,
+        joints_3d_cam=np.full((26, 3), 3000.0),
+        visible=np.ones(26, bool),
+        supported=np.ones(26, bool),
+        body_dir=np.array([1.0, 0, 0]),
+        head_dir=np.array([0, 0, -1.0]),
+    )
     img = draw_persons(np.zeros((100, 120, 3), np.uint8), [p], datasets.K)
     assert img.shape == (100, 120, 3) and img[50, 50].any()
     # the full box runs off both sides: its dashed top edge is drawn across the image at y = 40

@@ -45,19 +45,46 @@ def build(root: Path) -> Path:
     img = np.full((HEIGHT, WIDTH, 3), BACKGROUND, np.uint8)
     with ShardWriter(root, 0) as w:
         for i, fi in enumerate(SCENE0_FRAME_INDEX):
-            f = w.add_frame(image=encode_image(img), width=WIDTH, height=HEIGHT, K=K, cam_to_world=cam_to_world(i),
-                            scene_id=0, frame_index=fi)
+            f = w.add_frame(
+                image=encode_image(img),
+                width=WIDTH,
+                height=HEIGHT,
+                K=K,
+                cam_to_world=cam_to_world(i),
+                scene_id=0,
+                frame_index=fi,
+            )
             for track in (0, 1):
                 if track == 1 and i == 2:
                     continue
-                w.add_person(frame=f, track_id=track, action=track, body_id=track, appearance_id=track,
-                             body_height=1750.0, **person(track, i))
+                w.add_person(
+                    frame=f,
+                    track_id=track,
+                    action=track,
+                    body_id=track,
+                    appearance_id=track,
+                    body_height=1750.0,
+                    **person(track, i),
+                )
     with ShardWriter(root, 1) as w:
         for i in range(2):
-            f = w.add_frame(image=encode_image(img, "jpg"), width=WIDTH, height=HEIGHT, K=K,
-                            cam_to_world=cam_to_world(i), scene_id=SCENE1_ID, frame_index=i)
-            w.add_person(frame=f, track_id=0, action=0, body_id=0, appearance_id=0, body_height=1700.0,
-                         **person(0, i))
-    write_manifest(root, generator="tests", generator_version="1", config={"fps": FPS}, seeds={},
-                   render={"backend": "none", "gl_renderer": "none"}, actions=ACTIONS)
+            f = w.add_frame(
+                image=encode_image(img, "jpg"),
+                width=WIDTH,
+                height=HEIGHT,
+                K=K,
+                cam_to_world=cam_to_world(i),
+                scene_id=SCENE1_ID,
+                frame_index=i,
+            )
+            w.add_person(frame=f, track_id=0, action=0, body_id=0, appearance_id=0, body_height=1700.0, **person(0, i))
+    write_manifest(
+        root,
+        generator="tests",
+        generator_version="1",
+        config={"fps": FPS},
+        seeds={},
+        render={"backend": "none", "gl_renderer": "none"},
+        actions=ACTIONS,
+    )
     return root

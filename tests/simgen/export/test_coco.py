@@ -50,8 +50,10 @@ def test_pycocotools_loads_and_counts(exported) -> None:
 def test_cocoeval_gt_against_itself_gives_ap_1(exported) -> None:
     result, data = exported
     gt = _quiet_coco(result.json_path)
-    dets = [{"image_id": a["image_id"], "category_id": 1, "keypoints": a["keypoints"], "score": 1.0}
-            for a in data["annotations"]]
+    dets = [
+        {"image_id": a["image_id"], "category_id": 1, "keypoints": a["keypoints"], "score": 1.0}
+        for a in data["annotations"]
+    ]
     with contextlib.redirect_stdout(io.StringIO()):
         dt = gt.loadRes(dets)
         ev = COCOeval(gt, dt, "keypoints")
@@ -87,8 +89,11 @@ def test_fields_match_dataset(exported, hand_dataset: Path) -> None:
         assert a["mebow_orientation"] == {0.0: 270.0, 270.0: 180.0}[float(rec["persons/body_orientation"][1])]
 
         uv = rec["persons/joints_2d"]
-        in_frame, occ, self_occ = rec["persons/joint_in_frame"], rec["persons/joint_occluded"], \
-            rec["persons/joint_self_occluded"]
+        in_frame, occ, self_occ = (
+            rec["persons/joint_in_frame"],
+            rec["persons/joint_occluded"],
+            rec["persons/joint_self_occluded"],
+        )
         expected_v = np.where(~in_frame, 0, np.where(occ | self_occ, 1, 2))
         kp = np.array(a["keypoints"], float).reshape(17, 3)
         np.testing.assert_array_equal(kp[:, 2], expected_v[:17])
@@ -122,8 +127,12 @@ def test_images_written_unchanged(exported, hand_dataset: Path) -> None:
 
 
 def test_keypoint_flags_rules() -> None:
-    v = keypoint_flags(np.array([1, 1, 1, 0, 1], bool), np.array([0, 1, 0, 0, 0], bool),
-                       np.array([0, 0, 1, 0, 0], bool), np.array([1, 1, 1, 1, 0], bool))
+    v = keypoint_flags(
+        np.array([1, 1, 1, 0, 1], bool),
+        np.array([0, 1, 0, 0, 0], bool),
+        np.array([0, 0, 1, 0, 0], bool),
+        np.array([1, 1, 1, 1, 0], bool),
+    )
     np.testing.assert_array_equal(v, [2, 1, 1, 0, 0])
 
 

@@ -34,8 +34,11 @@ def _world_m(p_cam_mm: np.ndarray, frame: int) -> np.ndarray:
 
 def _scene0_records(ds: Path, track: int) -> list[dict]:
     r = DatasetReader(ds)
-    return [rec for rec in (r.record(i) for i in range(len(r)))
-            if rec["frames/scene_id"] == 0 and rec["persons/track_id"] == track]
+    return [
+        rec
+        for rec in (r.record(i) for i in range(len(r)))
+        if rec["frames/scene_id"] == 0 and rec["persons/track_id"] == track
+    ]
 
 
 def test_joint_tree_is_the_limb_tree() -> None:
@@ -72,7 +75,8 @@ def test_stage_metadata_and_prims(stage_path: Path) -> None:
     vis = UsdGeom.Imageable(stage.GetPrimAtPath("/World/People/track_1")).GetVisibilityAttr()
     assert vis.Get(4) == UsdGeom.Tokens.invisible and vis.Get(2) == UsdGeom.Tokens.inherited
     assert UsdGeom.Camera(stage.GetPrimAtPath("/World/Camera")).GetPrim().GetAttribute(
-        "xformOp:transform").GetTimeSamples() == [float(t) for t in SCENE0_FRAME_INDEX]
+        "xformOp:transform"
+    ).GetTimeSamples() == [float(t) for t in SCENE0_FRAME_INDEX]
 
 
 def test_skeleton_joint_world_positions_match_dataset(stage_path: Path, hand_dataset: Path) -> None:
@@ -91,8 +95,9 @@ def test_skeleton_joint_world_positions_match_dataset(stage_path: Path, hand_dat
         want = np.array([_world_m(p, frame) for p in rec["persons/joints_3d_cam"][order]])
         np.testing.assert_allclose(got, want, atol=1e-3)
         points = UsdGeom.Points(stage.GetPrimAtPath("/World/People/track_0/Joints")).GetPointsAttr().Get(t)
-        np.testing.assert_allclose(np.array(points), [_world_m(p, frame) for p in rec["persons/joints_3d_cam"]],
-                                   atol=1e-3)
+        np.testing.assert_allclose(
+            np.array(points), [_world_m(p, frame) for p in rec["persons/joints_3d_cam"]], atol=1e-3
+        )
     # z up: the head is above the hip, about 0.78 m (canonical pose)
     head = want[order.index(JOINT_NAMES.index("head_upper"))]
     assert head[2] - want[0][2] == pytest.approx(0.78, abs=1e-3)
@@ -126,8 +131,9 @@ def test_second_scene_and_binary_output(hand_dataset: Path, tmp_path: Path) -> N
     result = export_usd(hand_dataset, SCENE1_ID, out)
     assert result.frames == 2 and result.tracks == (0,)
     stage = Usd.Stage.Open(str(out))
-    assert UsdSkel.Animation(stage.GetPrimAtPath("/World/People/track_0/Animation")).GetTranslationsAttr() \
-        .GetTimeSamples() == [0.0, 1.0]
+    assert UsdSkel.Animation(
+        stage.GetPrimAtPath("/World/People/track_0/Animation")
+    ).GetTranslationsAttr().GetTimeSamples() == [0.0, 1.0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.usdc"]  # no temporary file left
 
 
