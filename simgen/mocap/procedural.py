@@ -139,10 +139,11 @@ def _leg_ik(pose: _Pose, side: str, hip: np.ndarray, ankle: np.ndarray, heading:
     pose.set(f"{side}Foot", _mul(_ry(-(pitch + knee)), _rx(-roll)))
 
 
-def _hip_positions(pose: _Pose, heading: np.ndarray, width: float) -> dict[str, np.ndarray]:
+def _hip_positions(pose: _Pose, heading: np.ndarray) -> dict[str, np.ndarray]:
+    """World positions of the hip joints for a root yawed by ``heading`` (the root has no roll or pitch)."""
     out = {}
-    for side, s in (("Left", 1.0), ("Right", -1.0)):
-        off = np.array([0.0, s * width, -rig.HIP_DROP])
+    for side in ("Left", "Right"):
+        off = rig.OFFSETS[rig.JOINT_INDEX[f"{side}UpLeg"]]
         c, sn = np.cos(heading), np.sin(heading)
         world = np.stack([c * off[0] - sn * off[1], sn * off[0] + c * off[1], np.full_like(c, off[2])], 1)
         out[side] = pose.root + world
@@ -195,11 +196,12 @@ def _locomotion(
         az = ball_z - (-_BALL[0] * np.sin(beta) + _BALL[2] * np.cos(beta))
         legs[side] = (ax, az, beta, toe, fore)
     reach = 0.998 * (rig.THIGH + rig.SHANK)
+    dy = st["width"] - abs(rig.OFFSETS[rig.JOINT_INDEX["LeftUpLeg"], 1])  # step width vs hip width
     root_z = np.full(n, float(root_cap))
     for ax, az, *_ in legs.values():
-        root_z = np.minimum(root_z, az + np.sqrt(reach**2 - ax**2) + rig.HIP_DROP)
+        root_z = np.minimum(root_z, az + np.sqrt(reach**2 - ax**2 - dy**2) + rig.HIP_DROP)
     pose.root = np.column_stack([root_xy, root_z])
-    hips = _hip_positions(pose, heading, st["width"])
+    hips = _hip_positions(pose, heading)
     for side, s in (("Left", 1.0), ("Right", -1.0)):
         ax, az, beta, toe, _ = legs[side]
         base = root_xy + s * st["width"] * np.column_stack([-sh, ch])
@@ -334,7 +336,7 @@ def _standing(t: np.ndarray, st: dict[str, float], sway: float = 0.01) -> _Pose:
     """Standing on both feet with a slight weight shift of ``sway`` metres."""
     pose = _locomotion(t, np.zeros((t.size, 2)), np.zeros(t.size), np.zeros(t.size), 0.0, 0.6, 0.0, st, 0.0)
     pose.root[:, 1] += _smooth_noise(t, st["head_noise_seed"] + 1, sway, hz=0.2)  # weight shift; legs follow by IK
-    hips = _hip_positions(pose, np.zeros(t.size), st["width"])
+    hips = _hip_positions(pose, np.zeros(t.size))
     for side, s in (("Left", 1.0), ("Right", -1.0)):
         ankle = np.column_stack([np.zeros(t.size), np.full(t.size, s * st["width"]), np.full(t.size, rig.ANKLE_HEIGHT)])
         _leg_ik(pose, side, hips[side], ankle, np.zeros(t.size))

@@ -10,7 +10,7 @@ import pytest
 from simgen.mocap import quaternion as quat
 from simgen.mocap import rig
 from simgen.mocap.bvh import read_bvh
-from simgen.mocap.procedural import MOTIONS, ROM_GROUPS, main, rom, walk
+from simgen.mocap.procedural import MOTIONS, ROM_GROUPS, _style, main, rom, walk
 
 REPO = Path(__file__).resolve().parents[3]
 
@@ -65,8 +65,9 @@ def test_seed_changes_style():
     np.testing.assert_allclose(a.root_translation[:, :2], b.root_translation[:, :2])  # same path and speed
 
 
-def test_walk_speed_direction_and_feet():
-    clip = walk(seed=2, duration=4.0, fps=30.0, speed=1.4, heading_deg=30.0)
+@pytest.mark.parametrize(("seed", "style"), [(2, 0.3), (5, 1.0), (11, 1.0)])
+def test_walk_speed_direction_and_feet(seed, style):
+    clip = walk(seed=seed, duration=4.0, fps=30.0, speed=1.4, heading_deg=30.0, style=style)
     d = np.deg2rad(30.0)
     vel = np.diff(clip.root_translation[:, :2], axis=0) * clip.fps
     np.testing.assert_allclose(vel, np.tile(1.4 * np.array([np.cos(d), np.sin(d)]), (len(vel), 1)), atol=1e-9)
@@ -92,6 +93,12 @@ def test_walk_speed_direction_and_feet():
         assert 0.5 < planted.mean() < 0.7
         assert np.abs(np.diff(b[:, :2], axis=0)[planted]).max() < 1e-9
         assert a[1:][planted, 2].max() > rig.ANKLE_HEIGHT + 0.04
+    # the feet land at the person's step width either side of the path
+    width = _style(seed, style)["width"]
+    left = np.array([-np.sin(d), np.cos(d)])
+    for b, sgn in ((lb, 1.0), (rb, -1.0)):
+        planted = b[:, 2] < ball + 1e-9
+        np.testing.assert_allclose((b[planted, :2] - clip.root_translation[planted, :2]) @ left, sgn * width, atol=1e-9)
     # the pelvis bobs a few centimetres
     assert 0.03 < np.ptp(clip.root_translation[:, 2]) < 0.08
     # the left arm swings with the right leg
