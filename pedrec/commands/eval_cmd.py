@@ -21,6 +21,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--batch-size", type=int, default=32, help="crops per forward pass (default 32)")
     p.add_argument("--bf16", action="store_true", help="bfloat16 autocast (fast on CPUs with AMX)")
     p.add_argument("--device", default="cpu", help="torch device (default cpu)")
+    p.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
     p.add_argument("--limit", type=int, default=None, help="evaluate only the first N samples")
     p.add_argument("--sim2real", metavar="DATA_DIR", help="also run the sim-to-real check on DATA_DIR "
                    "(coco_sample/ and real_persons/ of the shared data)")
@@ -29,12 +30,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from pedrec.eval.inference import set_threads
+
     if args.data is None and args.sim2real is None:
         raise CliError("give --data SPEC and/or --sim2real DATA_DIR")
     if args.batch_size < 1:
         raise CliError(f"--batch-size must be >= 1, got {args.batch_size}")
     if args.limit is not None and args.limit < 1:
         raise CliError(f"--limit must be >= 1, got {args.limit}")
+    if args.threads is not None:
+        set_threads(args.threads)
     if args.data is not None:
         from pedrec.eval.evaluate import evaluate
 

@@ -20,19 +20,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--batch-size", type=int, default=32, help="crops per forward pass (default 32)")
     p.add_argument("--bf16", action="store_true", help="bfloat16 autocast")
     p.add_argument("--device", default="cpu", help="torch device (default cpu)")
+    p.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
     p.add_argument("--threshold", type=float, default=0.5, help="draw joints with visibility >= this (default 0.5)")
     p.add_argument("--no-draw", action="store_true", help="write JSON only")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from pedrec.eval.inference import load_predictor
+    from pedrec.eval.inference import load_predictor, set_threads
     from pedrec.predict import load_boxes, load_detector, run_predict
 
     if (args.boxes is None) == (args.detector is None):
         raise CliError("give exactly one of --boxes JSON or --detector MODULE:FUNCTION")
     if args.batch_size < 1:
         raise CliError(f"--batch-size must be >= 1, got {args.batch_size}")
+    if args.threads is not None:
+        set_threads(args.threads)
     boxes = load_boxes(args.boxes) if args.boxes else None
     detector = load_detector(args.detector) if args.detector else None
     predictor, _ = load_predictor(args.checkpoint, device=args.device, bf16=args.bf16)

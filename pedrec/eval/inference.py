@@ -50,6 +50,15 @@ class ModelPredictor:
         }
 
 
+def set_threads(n: int) -> None:
+    """Set torch's CPU thread count (on a busy machine 1 thread can be far faster than spinning several)."""
+    if n < 1:
+        raise ValueError(f"--threads must be >= 1, got {n}")
+    import torch
+
+    torch.set_num_threads(int(n))
+
+
 def load_predictor(checkpoint: str, device: str = "cpu", bf16: bool = False) -> tuple[ModelPredictor, dict]:
     """Load a checkpoint written by pedrec.nn.checkpoint.save -> (predictor, checkpoint extra)."""
     from pedrec.nn import checkpoint as ckpt

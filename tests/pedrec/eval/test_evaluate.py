@@ -1,0 +1,256 @@
+"""pedrec eval: decode path, flip test, oracle-perfect scores, allocentric conversion, COCO spec, outputs, sim2real."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from pedrec.codecs import encode_joints_3d, encode_orientation
+from pedrec.dataset.spec import open_samples, parse_spec
+from pedrec.dataset.testing import make_dataset
+from pedrec.eval.decode import Predictions, circular_mean_deg, decode_outputs, merge_flip, unflip_predictions
+from pedrec.eval.evaluate import evaluate_samples, orientation_frame_of
+from pedrec.geometry import (
+    angular_error,
+    camera_to_allocentric_phi,
+    flip_joint_flags,
+    flip_joints_3d,
+    flip_orientation,
+)
+from pedrec.skeleton import FLIP_PERMUTATION, NUM_JOINTS
+from pedrec.transforms.augment import AugmentParams, encode_sample
+from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, crop_affine, transform_points
+
+INPUT = (64, 48)
+REQUIRED_KEYS = ("mpjpe_mm", "pmpjpe_mm", "body_phi_acc22_5", "body_phi_acc45", "body_phi_mae", "head_phi_acc22_5",
+                 "head_phi_acc45", "head_phi_mae", "coco_ap")
+
+
+class Oracle:
+    """A perfect predictor: returns the encoded labels of the samples it is shown, in order.
+
+    Crops arrive as [B normal] or [B normal, B flipped]; it encodes the labels of the same crops (computed
+    with the crop functions independently of pedrec.eval) so that a correct decode path gives perfect scores.
+    """
+
+    def __init__(self, samples, flip_test=False, allocentric=False, input_size=INPUT):
+        self.samples, self.flip_test, self.allocentric = list(samples), flip_test, allocentric
+        self.input_size, self.cursor, self.calls = input_size, 0, 0
+
+    def _encode(self, s, flip):
+        h, w = self.input_size
+        center, size = box_to_center_size(s.bbox, w / h, BOX_PADDING)
+        j2 = transform_points(s.joints_2d, crop_affine(center, size, (h, w), flip=flip))
+        j3, vis = np.asarray(s.joints_3d, float), np.asarray(s.visibility, float)
+        body, head = np.asarray(s.body_orientation, float).copy(), np.asarray(s.head_orientation, float).copy()
+        if self.allocentric:
+            body[1] = camera_to_allocentric_phi(body[1], s.env_position)
+            head[1] = camera_to_allocentric_phi(head[1], s.env_position)
+        if flip:
+            j2, j3, vis = j2[FLIP_PERMUTATION], flip_joints_3d(j3), flip_joint_flags(vis)
+            body, head = flip_orientation(body), flip_orientation(head)
+        return j2 / [w, h], encode_joints_3d(j3), vis, encode_orientation(np.stack([body, head]))
+
+    def __call__(self, images):
+        self.calls += 1
+        n = len(images) // (2 if self.flip_test else 1)
+        batch = self.samples[self.cursor : self.cursor + n]
+        self.cursor += n
+        rows = [self._encode(s, False) for s in batch]
+        if self.flip_test:
+            rows += [self._encode(s, True) for s in batch]
+        assert len(rows) == len(images)
+        return {k: np.stack([r[i] for r in rows]) for i, k in
+                enumerate(("joints_2d", "joints_3d", "visibility", "orientation"))}
+
+
+class ShiftedOracle(Oracle):
+    """The oracle with every 2D joint moved by 5 % of the crop size."""
+
+    def __call__(self, images):
+        raw = super().__call__(images)
+        raw["joints_2d"] = raw["joints_2d"] + 0.05
+        return raw
+
+
+@pytest.fixture(scope="module")
+def sim_dir(tmp_path_factory):
+    return make_dataset(tmp_path_factory.mktemp("sim") / "ds", frames=3, persons_per_frame=2, shards=1)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def one_torch_thread():
+    """Tiny models run far faster on one thread on a shared CPU; restored afterwards."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
+
+
+@pytest.fixture(scope="module")
+def tiny_checkpoint(tmp_path_factory):
+    import torch
+
+    from pedrec.nn import checkpoint
+    from pedrec.nn.config import ModelConfig
+    from pedrec.nn.model import PedRecNet
+
+    torch.manual_seed(0)
+    cfg = ModelConfig(backbone="resnet18", input_height=64, input_width=64, deconv_channels=8)
+    return checkpoint.save(tmp_path_factory.mktemp("ckpt") / "tiny.pt", PedRecNet(cfg), cfg, {"epoch": 1})
+
+
+def _samples(path):
+    ds, _ = open_samples(str(path))
+    return [ds[i] for i in range(len(ds))]
+
+
+def test_decode_inverts_the_training_encoding(sim_dir):
+    """encode_sample (the trainer's contract) -> decode_outputs gives the labels back, flipped crops included."""
+    samples = _samples(sim_dir)
+    for flip in (False, True):
+        enc = [encode_sample(s, AugmentParams(flip=flip), INPUT) for s in samples]
+        raw = {"joints_2d": np.stack([e["joints_2d"] for e in enc]),
+               "joints_3d": np.stack([e["joints_3d"] for e in enc]),
+               "visibility": np.stack([e["visibility"] for e in enc]),
+               "orientation": np.stack([np.stack([e["body_orientation"], e["head_orientation"]]) for e in enc])}
+        pred = decode_outputs(raw, np.stack([e["crop_affine"] for e in enc]), INPUT)
+        if flip:
+            pred = unflip_predictions(pred)
+        for i, s in enumerate(samples):
+            v = s.joints_2d_valid
+            np.testing.assert_allclose(pred.joints_2d[i][v], s.joints_2d[v], atol=0.02)
+            np.testing.assert_allclose(pred.joints_3d[i], s.joints_3d, atol=0.2)
+            assert angular_error(pred.body[i, 1], s.body_orientation[1]) < 1e-3
+            assert abs(pred.head[i, 0] - s.head_orientation[0]) < 1e-3
+            np.testing.assert_array_equal(pred.visibility[i] > 0.5, s.visibility & v)
+
+
+def test_unflip_twice_is_identity_and_circular_mean_wraps():
+    rng = np.random.default_rng(0)
+    p = Predictions(rng.normal(size=(3, NUM_JOINTS, 2)), rng.normal(size=(3, NUM_JOINTS, 3)),
+                    rng.random((3, NUM_JOINTS)), rng.uniform(0, 360, (3, 2)), rng.uniform(0, 360, (3, 2)))
+    back = unflip_predictions(unflip_predictions(p))
+    for name in ("joints_2d", "joints_3d", "visibility", "body", "head"):
+        np.testing.assert_allclose(getattr(back, name), getattr(p, name), atol=1e-9)
+    np.testing.assert_allclose(circular_mean_deg(np.array([350.0, 100.0]), np.array([10.0, 140.0])), [0.0, 120.0],
+                               atol=1e-9)
+    # Merging a prediction with the flipped-crop prediction of the same person gives it back exactly.
+    merged = merge_flip(p, unflip_predictions(p))
+    np.testing.assert_allclose(merged.joints_3d, p.joints_3d, atol=1e-9)
+    assert np.all(angular_error(merged.body[:, 1], p.body[:, 1]) < 1e-6)
+
+
+@pytest.mark.parametrize("flip_test", [False, True])
+def test_oracle_gets_perfect_scores_on_sim_data(sim_dir, flip_test):
+    samples = _samples(sim_dir)
+    oracle = Oracle(samples, flip_test=flip_test)
+    r = evaluate_samples(oracle, samples, "pedrec", flip_test=flip_test, batch_size=4, progress=False)
+    m = r.metrics
+    assert oracle.cursor == len(samples) == m["n"] == 6 and oracle.calls == 2
+    assert m["joint_set"] == "all" and m["flip_test"] is flip_test
+    assert m["mpjpe_mm"] < 0.2 and m["pmpjpe_mm"] < 0.2
+    for part in ("body", "head"):
+        assert m[f"{part}_phi_acc5"] == 1.0 and m[f"{part}_phi_mae"] < 1e-3 and m[f"{part}_phi_n"] == 6
+        assert m[f"{part}_theta_mae"] < 1e-3
+    assert m["pck_0_05"] == 1.0 and m["pck_0_2"] == 1.0 and m["visibility_acc"] == 1.0
+    assert m["coco_ap"] == pytest.approx(1.0)
+    assert [row["action"] for row in r.tables["action"]] == ["stand", "walk", "all"]
+    assert r.tables["distance"][-1]["n"] == 6
+
+
+def test_allocentric_checkpoint_is_converted_to_camera_frame(sim_dir):
+    samples = _samples(sim_dir)
+    assert orientation_frame_of({"train_config": {"orientation_frame": "allocentric"}}) == "allocentric"
+    assert orientation_frame_of({}) == "camera"
+    with pytest.raises(ValueError, match="orientation_frame"):
+        orientation_frame_of({"orientation_frame": "world"})
+    r = evaluate_samples(Oracle(samples, allocentric=True), samples, "pedrec", orientation_frame="allocentric",
+                         progress=False)
+    assert r.metrics["body_phi_mae"] < 1e-3 and r.metrics["head_phi_acc5"] == 1.0
+    assert r.metrics["allocentric_body_phi_mae"] < 1e-3 and r.metrics["allocentric_head_phi_n"] == 6
+    # Read as camera-frame angles, the same allocentric outputs are wrong for off-centre persons.
+    wrong = evaluate_samples(Oracle(samples, allocentric=True), samples, "pedrec", progress=False)
+    assert wrong.metrics["body_phi_mae"] > 1.0
+
+
+def test_coco_spec_oracle_ap_is_one_also_on_a_subset(shared_data):
+    ann = shared_data / "coco_sample" / "test_coco.json"
+    spec = parse_spec(f"coco:{ann}:{ann.parent}")
+    assert spec.kind == "coco" and spec.images == ann.parent and spec.path == ann
+    ds, _ = open_samples(spec)
+    samples = [ds[i] for i in range(len(ds))]
+    assert len(samples) == 12  # 14 annotations, two with no keypoints
+    for limit in (None, 5):
+        r = evaluate_samples(Oracle(samples), samples, "coco", coco_annotation_file=ann, limit=limit, progress=False)
+        assert r.metrics["coco_ap"] == pytest.approx(1.0) and r.metrics["pck_0_2"] == 1.0
+        assert r.metrics["mpjpe_mm"] is None and r.metrics["body_phi_mae"] is None
+    # 2D predictions shifted by 5 % of the crop score worse, but above zero.
+    shifted = evaluate_samples(ShiftedOracle(samples), samples, "coco", coco_annotation_file=ann, progress=False)
+    assert 0.0 < shifted.metrics["coco_ap"] < 0.9
+
+
+def test_spec_parsing():
+    s = parse_spec("val=coco:/a/b.json:/imgs,mebow=/m.json")
+    assert (s.name, s.kind, str(s.path), str(s.images), s.options) == ("val", "coco", "/a/b.json", "/imgs",
+                                                                       {"mebow": "/m.json"})
+    s = parse_spec("h36m:/data/h36m,split=test,subjects=S9+S11")
+    assert s.kind == "h36m" and s.options == {"split": "test", "subjects": "S9+S11"}
+    with pytest.raises(ValueError, match="unknown option"):
+        parse_spec("tud:/data/tud,fps=3")
+    with pytest.raises(FileNotFoundError):
+        parse_spec("/no/such/file.json")
+
+
+def test_eval_cli_writes_metrics_report_and_predictions(sim_dir, tiny_checkpoint, tmp_path, capsys):
+    from pedrec.cli import main
+
+    for flip in (False, True):
+        out = tmp_path / f"out_{flip}"
+        args = ["eval", "--checkpoint", str(tiny_checkpoint), "--data", str(sim_dir), "--out", str(out),
+                "--batch-size", "4", "--no-progress"] + (["--flip-test"] if flip else [])
+        assert main(args) == 0
+        m = json.loads((out / "metrics.json").read_text())
+        for key in REQUIRED_KEYS:
+            assert key in m
+        assert m["flip_test"] is flip and m["n"] == 6
+        assert 0 < m["mpjpe_mm"] < 3000 and 0 < m["pmpjpe_mm"] <= m["mpjpe_mm"] + 1e-6
+        for key in ("body_phi_acc22_5", "body_phi_acc45", "head_phi_acc22_5", "head_phi_acc45", "coco_ap"):
+            assert 0.0 <= m[key] <= 1.0
+        assert 0.0 <= m["body_phi_mae"] <= 180.0 and m["body_phi_acc22_5"] <= m["body_phi_acc45"]
+        assert m["info"]["persons_per_second"] > 0
+        report = (out / "report.md").read_text()
+        assert "| label | Acc(5) % |" in report and "## Per action" in report and "## Per distance" in report
+        with np.load(out / "predictions.npz", allow_pickle=False) as z:
+            assert z["pred_joints_3d"].shape == (6, NUM_JOINTS, 3) and z["gt_actions"].shape == (6,)
+            assert np.all((z["pred_body"][:, 1] >= 0) & (z["pred_body"][:, 1] < 360))
+    assert "persons/s" in capsys.readouterr().out
+    assert main(["eval", "--checkpoint", str(tiny_checkpoint), "--out", str(tmp_path / "x")]) == 1
+
+
+def test_sim2real_oracle_scores_and_contact_sheet(shared_data, tmp_path):
+    import cv2
+
+    from pedrec.dataset.coco import CocoKeypoints
+    from pedrec.dataset.real_persons import RealPersons
+    from pedrec.eval.sim2real import orientation_contact_sheet, real_2d_metrics
+
+    ann = shared_data / "coco_sample" / "test_coco.json"
+    persons = shared_data / "real_persons" / "persons.json"
+    coco, real = CocoKeypoints(ann, ann.parent), RealPersons(persons)
+    with_kp = [real[i] for i in range(len(real)) if real[i].has_2d]
+    oracle = Oracle([coco[i] for i in range(len(coco))] + with_kp)
+    r = real_2d_metrics(oracle, ann, ann.parent, persons)
+    assert (r["n_coco_sample"], r["n_real_persons"]) == (12, 45)
+    assert r["real_2d_ap"] == pytest.approx(1.0) and r["real_pck02"] == 1.0
+    assert r["real_persons_ap"] == pytest.approx(1.0)
+
+    all_real = [real[i] for i in range(len(real))]
+    sheet = orientation_contact_sheet(Oracle(all_real), persons, tmp_path / "sheet.png", columns=13)
+    assert sheet["persons"] == 104
+    img = cv2.imread(str(tmp_path / "sheet.png"))
+    assert img is not None and img.shape[1] == 13 * 96 and img.shape[0] == 8 * (128 + 26) and img.std() > 10
