@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from pedrec.config import ConfigError, from_dict, load_yaml_with_inheritance, parse_override
+from pedrec.config import ConfigError, deep_merge, from_dict, load_yaml_with_inheritance, parse_override
 from pedrec.nn.config import ORIENTATION_LOSSES, ORIENTATION_READOUTS
 
 DATASET_KINDS: tuple[str, ...] = ("pedrec", "coco", "h36m", "tud", "real_persons")
@@ -179,6 +179,7 @@ class TrainConfig:
     model: ModelSettings = field(default_factory=ModelSettings)
     augment: AugmentSettings = field(default_factory=AugmentSettings)
     optim: OptimConfig = field(default_factory=OptimConfig)
+    stage_defaults: dict[str, Any] = field(default_factory=dict)  # merged into every stage by load_train_config
     stages: list[StageConfig] = field(default_factory=lambda: [StageConfig()])
     lr_find: LrFindConfig = field(default_factory=LrFindConfig)
 
@@ -224,9 +225,21 @@ def load_train_config(path: str | os.PathLike, overrides: Sequence[str] = ()) ->
 
     Overrides may index lists: ``data.train.0.path=DIR`` (an index one past the end appends an item).
     """
-    data = apply_overrides(load_yaml_with_inheritance(path), overrides)
+    data = expand_stage_defaults(apply_overrides(load_yaml_with_inheritance(path), overrides), str(path))
     cfg = from_dict(data, TrainConfig, source=str(path))
     return resolve_paths(cfg, Path(path).resolve().parent)
+
+
+def expand_stage_defaults(data: dict, source: str = "<config>") -> dict:
+    """Merge ``stage_defaults`` into each entry of ``stages`` (a stage's own keys win)."""
+    defaults = data.get("stage_defaults") or {}
+    if not isinstance(defaults, dict):
+        raise ConfigError(source, "stage_defaults", "must be a mapping")
+    stages = data.get("stages")
+    if defaults and isinstance(stages, list):
+        data = dict(data)
+        data["stages"] = [deep_merge(defaults, st) if isinstance(st, dict) else st for st in stages]
+    return data
 
 
 def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
@@ -265,6 +278,7 @@ def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
 __all__ = [
     "AugmentSettings",
     "apply_overrides",
+    "expand_stage_defaults",
     "ConfigError",
     "DATASET_KINDS",
     "DataConfig",

@@ -1,0 +1,33 @@
+# A small model on a freshly rendered simgen dataset, <= 10 minutes on 2 CPU cores:
+#   simgen render --scenario circle --seed 0      (-> out/circle-seed0, training)
+#   simgen render --scenario circle --seed 1      (-> out/circle-seed1, validation)
+#   pedrec train --config configs/quick_cpu.yaml [--set data.train.0.path=DIR]
+inherit: base.yaml
+name: quick_cpu
+out: runs/quick_cpu
+device: cpu
+precision: bf16           # 2.2x faster than fp32 on these CPUs (AMX), with channels_last
+channels_last: true
+threads: 2
+data:
+  train:
+    - {kind: pedrec, name: circle, path: ../out/circle-seed0}
+  val:
+    - {kind: pedrec, name: circle_val, path: ../out/circle-seed1, max_samples: 512}
+  epoch_size: 4096
+  batch_size: 32
+  val_batch_size: 64
+  workers: 1
+  prefetch_factor: 8
+model:
+  backbone: resnet18
+  input_height: 128
+  input_width: 96
+  deconv_channels: 64
+  orientation_loss: bins_ce   # trains from scratch; the paper's soft-argmax L1 stays at chance for minutes
+augment: {rotation_prob: 0.0}
+log_every: 20
+stage_defaults: {}
+stages:
+  - {name: quick, tasks: [joints_2d, joints_3d, visibility, orientation], cycles: 1, frozen_epochs: 0,
+     unfrozen_epochs: 7, backbone_lr: 0.002, unfrozen_lr: 0.002}

@@ -1,0 +1,112 @@
+import numpy as np
+import pytest
+import torch
+
+from pedrec.dataset.reader import DatasetReader
+from pedrec.geometry import allocentric_to_camera_phi, angular_error, camera_to_allocentric_phi
+from pedrec.train.config import AugmentSettings, DataConfig, DatasetConfig
+from pedrec.train.data import (
+    MixSampler,
+    TrainDataset,
+    build_train_data,
+    mask_tasks,
+    plan_epoch,
+    source_counts,
+    to_frame,
+)
+
+
+def test_source_counts_follow_weights_exactly():
+    assert source_counts([100, 50, 10], [2.0, 1.0, 1.0], 1000).tolist() == [500, 250, 250]
+    assert source_counts([100, 50, 10], [1.0, 0.0, 1.0], 7).tolist() == [4, 0, 3]
+    assert source_counts([100, 0], [1.0, 5.0], 10).tolist() == [10, 0]  # an empty source gets nothing
+    with pytest.raises(ValueError, match="positive weight"):
+        source_counts([5, 5], [0.0, 0.0], 4)
+
+
+def test_plan_mixing_proportions_coverage_and_determinism():
+    sizes, weights = [30, 7], [3.0, 1.0]
+    plan = plan_epoch(sizes, weights, 40, seed=1, epoch=0)
+    assert plan.shape == (40, 2)
+    assert np.bincount(plan[:, 0]).tolist() == [30, 10]
+    # source 0 contributes each of its 30 samples once (a permutation); the small source repeats only after all
+    assert sorted(plan[plan[:, 0] == 0, 1].tolist()) == list(range(30))
+    small = plan[plan[:, 0] == 1, 1]
+    assert set(small.tolist()) == set(range(7)) and np.bincount(small).max() == 2
+    assert np.array_equal(plan, plan_epoch(sizes, weights, 40, seed=1, epoch=0))
+    assert not np.array_equal(plan, plan_epoch(sizes, weights, 40, seed=1, epoch=1))
+    assert not np.array_equal(plan, plan_epoch(sizes, weights, 40, seed=2, epoch=0))
+    # consecutive epochs continue the per-source stream: two epochs of 15 from a source of 30 cover it once
+    e0, e1 = (plan_epoch([30], [1.0], 15, seed=0, epoch=e)[:, 1] for e in (0, 1))
+    assert sorted(np.concatenate([e0, e1]).tolist()) == list(range(30))
+
+
+def test_ranks_split_the_same_plan():
+    one = list(MixSampler([9, 4], 12, seed=3))
+    ranks = [list(MixSampler([9, 4], 12, seed=3, rank=r, world=2)) for r in range(2)]
+    assert len(ranks[0]) == len(ranks[1]) == 6
+    assert sorted(ranks[0] + ranks[1]) == sorted(one)
+    assert not set(ranks[0]) & set(ranks[1])
+
+
+def _batches(loader, sampler, epoch):
+    sampler.set_epoch(epoch, [1.0, 1.0])
+    return [b for b in loader]
+
+
+def test_loader_is_deterministic_for_any_worker_count(tiny_dataset, tiny_dataset_b):
+    def build(workers):
+        cfg = DataConfig(train=[DatasetConfig(path=str(tiny_dataset), name="a"),
+                                DatasetConfig(path=str(tiny_dataset_b), name="b", weight=1.0)],
+                         epoch_size=8, batch_size=4, workers=workers)
+        return build_train_data(cfg, (64, 32), AugmentSettings(), seed=7, orientation_frame="camera")
+
+    d0, d2 = build(0), build(2)
+    a, b = _batches(d0.loader, d0.sampler, 1), _batches(d2.loader, d2.sampler, 1)
+    assert len(a) == len(b) == 2
+    for x, y in zip(a, b, strict=True):
+        assert x.keys() == y.keys()
+        for k in x:
+            assert torch.equal(x[k], y[k]), k
+    assert not torch.equal(a[0]["image"], _batches(d0.loader, d0.sampler, 2)[0]["image"])
+    assert a[0]["image"].shape == (4, 3, 64, 32) and a[0]["has_body_phi"].dtype == torch.bool
+    assert set(torch.cat([x["source"] for x in a]).tolist()) == {0, 1}
+
+
+def test_augmentation_depends_on_seed_epoch_and_slot(tiny_dataset):
+    src = [DatasetReader(tiny_dataset)]
+    ds = TrainDataset(src, (64, 32), AugmentSettings(flip_prob=0.5), seed=1)
+    x = ds[(0, 3, 0, 2)]
+    assert torch.equal(x["image"], ds[(0, 3, 0, 2)]["image"])
+    others = [ds[(e, s, 0, 2)]["image"] for e, s in ((1, 3), (0, 4), (2, 9))]
+    assert any(not torch.equal(x["image"], o) for o in others)
+
+
+def test_allocentric_labels_round_trip(tiny_dataset):
+    reader = DatasetReader(tiny_dataset)
+    for i in range(len(reader)):
+        s = reader.sample(i)
+        allo, hip = to_frame(s, "allocentric")
+        assert hip is not None and np.allclose(hip, s.env_position)
+        expected = camera_to_allocentric_phi(s.body_orientation[1], s.env_position)
+        assert allo.body_orientation[1] == pytest.approx(float(expected))
+        assert allo.body_orientation[0] == pytest.approx(float(s.body_orientation[0]))  # theta unchanged
+        back = allocentric_to_camera_phi(allo.head_orientation[1], hip)
+        assert float(angular_error(back, s.head_orientation[1])) < 1e-3
+        cam, _ = to_frame(s, "camera")
+        assert cam is s
+    # off-centre people differ from their camera label by the ray angle
+    shifts = [angular_error(to_frame(reader.sample(i), "allocentric")[0].body_orientation[1],
+                            reader.sample(i).body_orientation[1]) for i in range(len(reader))]
+    assert max(shifts) > 1.0
+
+
+def test_mask_tasks_clears_only_disabled_flags():
+    batch = {k: torch.ones(2, 26, dtype=torch.bool) for k in ("joints_2d_valid", "joints_3d_valid",
+                                                               "visibility_supported")}
+    batch |= {k: torch.ones(2, dtype=torch.bool) for k in ("has_body_theta", "has_body_phi", "has_head_theta",
+                                                            "has_head_phi")}
+    out = mask_tasks(batch, ["joints_2d", "orientation"])
+    assert out["joints_2d_valid"].all() and out["has_head_phi"].all()
+    assert not out["joints_3d_valid"].any() and not out["visibility_supported"].any()
+    assert batch["joints_3d_valid"].all()  # input untouched
