@@ -159,24 +159,37 @@ class IKResult:
     lowest_z: np.ndarray
 
 
+class LowestPoint:
+    """Lowest world z of a set of box/capsule/sphere/ellipsoid geoms (exact for these shapes); the static geom
+    facts are read once."""
+
+    def __init__(self, model: object, geom_ids: np.ndarray) -> None:
+        import mujoco
+
+        self.ids = np.asarray(geom_ids, dtype=np.int64)
+        types = np.asarray(model.geom_type)[self.ids]
+        self.size = np.array(model.geom_size)[self.ids]
+        self.box = types == mujoco.mjtGeom.mjGEOM_BOX
+        self.cap = types == mujoco.mjtGeom.mjGEOM_CAPSULE
+        self.sph = types == mujoco.mjtGeom.mjGEOM_SPHERE
+        self.ell = ~(self.box | self.cap | self.sph)
+
+    def __call__(self, data: object) -> float:
+        rz = data.geom_xmat[self.ids][:, 6:9]  # world z row of each geom frame
+        pz = data.geom_xpos[self.ids, 2]
+        sz = self.size
+        low = np.empty(len(self.ids))
+        b, c, s, e = self.box, self.cap, self.sph, self.ell
+        low[b] = pz[b] - np.abs(rz[b] * sz[b]).sum(axis=1)
+        low[c] = pz[c] - np.abs(rz[c, 2]) * sz[c, 1] - sz[c, 0]
+        low[s] = pz[s] - sz[s, 0]
+        low[e] = pz[e] - np.sqrt(((rz[e] * sz[e]) ** 2).sum(axis=1))
+        return float(low.min())
+
+
 def lowest_point_z(model: object, data: object, geom_ids: np.ndarray) -> float:
     """Lowest world z of the given box/capsule/sphere/ellipsoid geoms (exact for these shapes)."""
-    import mujoco
-
-    types = np.asarray(model.geom_type)[geom_ids]
-    size = np.asarray(model.geom_size)[geom_ids]
-    rz = np.asarray(data.geom_xmat)[geom_ids].reshape(-1, 3, 3)[:, 2, :]  # world z row of each geom frame
-    pz = np.asarray(data.geom_xpos)[geom_ids, 2]
-    low = np.empty(len(geom_ids))
-    box = types == mujoco.mjtGeom.mjGEOM_BOX
-    cap = types == mujoco.mjtGeom.mjGEOM_CAPSULE
-    sph = types == mujoco.mjtGeom.mjGEOM_SPHERE
-    ell = ~(box | cap | sph)
-    low[box] = pz[box] - np.abs(rz[box] * size[box]).sum(axis=1)
-    low[cap] = pz[cap] - np.abs(rz[cap, 2]) * size[cap, 1] - size[cap, 0]
-    low[sph] = pz[sph] - size[sph, 0]
-    low[ell] = pz[ell] - np.sqrt(((rz[ell] * size[ell]) ** 2).sum(axis=1))
-    return float(low.min())
+    return LowestPoint(model, geom_ids)(data)
 
 
 def solve(
@@ -215,7 +228,7 @@ def solve(
     limits = [mink.ConfigurationLimit(model, gain=0.95)]
     lo = np.asarray(model.jnt_range)[1:, 0]
     hi = np.asarray(model.jnt_range)[1:, 1]
-    col_geoms = np.flatnonzero(np.asarray(model.geom_group) == COLLISION_GROUP)
+    lowest = LowestPoint(model, np.flatnonzero(np.asarray(model.geom_group) == COLLISION_GROUP))
     pelvis_id = model.body("pelvis").id
     head_id = model.body("head").id
 
@@ -281,5 +294,5 @@ def solve(
         sites[t] = d.site_xpos[all_sites]
         pel[t] = d.xmat[pelvis_id].reshape(3, 3)
         head[t] = d.xmat[head_id].reshape(3, 3)
-        low[t] = lowest_point_z(model, d, col_geoms)
+        low[t] = lowest(d)
     return IKResult(qs, sites, pel, head, low)

@@ -7,6 +7,7 @@ mean of several points; a YAML list gives alternatives, the first one the clip h
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -197,7 +198,12 @@ def load_rig_map(path: str | Path) -> RigMap:
 
 
 def known_rigs() -> dict[str, RigMap]:
-    """The built-in rig maps, by name."""
+    """The built-in rig maps, by name (parsed once per process)."""
+    return dict(_known_rigs())
+
+
+@functools.lru_cache(maxsize=1)
+def _known_rigs() -> dict[str, RigMap]:
     out = {}
     for p in sorted(RIG_DIR.glob("*.yaml")):
         rig = load_rig_map(p)
