@@ -113,7 +113,7 @@ class EvalResult:
     gt: GroundTruth
     tables: dict[str, list[dict]] = field(default_factory=dict)
     info: dict[str, Any] = field(default_factory=dict)
-    #: camera-frame phi predictions of an allocentric model before conversion (body, head), else None
+    #: an allocentric model's raw (allocentric) body and head phi before conversion, else None
     allocentric: tuple[np.ndarray, np.ndarray] | None = None
 
 

@@ -194,6 +194,43 @@ def test_coco_spec_oracle_ap_is_one_also_on_a_subset(shared_data):
     assert 0.0 < shifted.metrics["coco_ap"] < 0.9
 
 
+def _write_h36m(root, frames=2):
+    """A minimal mmpose-layout H36M test split (no cameras file): two actions, the canonical pose 5 m away."""
+    import cv2
+
+    from pedrec.dataset.testing import CANONICAL_POSE_MM
+    from pedrec.skeleton import to_h36m17
+
+    names, parts, S = [], [], []
+    for seq in ("S9_Directions_1.54138969", "S11_Walking.55011271"):
+        subject = seq.split("_")[0]
+        (root / "images" / subject / seq).mkdir(parents=True)
+        for i in range(frames):
+            name = f"{subject}/{seq}/{seq}_{5 * i + 1:06d}.jpg"
+            cv2.imwrite(str(root / "images" / name), np.full((120, 160, 3), 30 * i, np.uint8))
+            cam = (to_h36m17(CANONICAL_POSE_MM) + [100.0 * i, 0.0, 5000.0]) * [1e-3, -1e-3, 1e-3]
+            uv = np.stack([80 + 150 * cam[:, 0] / cam[:, 2], 60 + 150 * cam[:, 1] / cam[:, 2]], axis=1)
+            names.append(name)
+            parts.append(np.concatenate([uv, np.ones((17, 1))], axis=1))
+            S.append(np.concatenate([cam, np.ones((17, 1))], axis=1))
+    ann = root / "annotation_body3d" / "fps10"
+    ann.mkdir(parents=True)
+    np.savez(ann / "h36m_test.npz", imgname=np.array(names), part=np.array(parts), S=np.array(S),
+             center=np.zeros((len(names), 2)), scale=np.ones(len(names)))
+    return root
+
+
+def test_h36m_spec_scores_h36m17_joints_per_action(tmp_path):
+    ds, spec = open_samples(f"h36m:{_write_h36m(tmp_path / 'h36m')},split=test")
+    samples = [ds[i] for i in range(len(ds))]
+    r = evaluate_samples(Oracle(samples, flip_test=True), samples, spec.kind, flip_test=True, progress=False)
+    m = r.metrics
+    assert spec.kind == "h36m" and m["joint_set"] == "h36m17" and m["n_3d"] == 4
+    assert m["mpjpe_mm"] < 0.2 and m["mpjpe_action_mean_mm"] < 0.2 and m["body_phi_mae"] is None
+    assert [row["action"] for row in r.tables["action"]] == sorted({s.action for s in samples}) + ["all"]
+    assert len(r.tables["action"]) == 3
+
+
 def test_spec_parsing():
     s = parse_spec("val=coco:/a/b.json:/imgs,mebow=/m.json")
     assert (s.name, s.kind, str(s.path), str(s.images), s.options) == ("val", "coco", "/a/b.json", "/imgs",
@@ -254,3 +291,15 @@ def test_sim2real_oracle_scores_and_contact_sheet(shared_data, tmp_path):
     assert sheet["persons"] == 104
     img = cv2.imread(str(tmp_path / "sheet.png"))
     assert img is not None and img.shape[1] == 13 * 96 and img.shape[0] == 8 * (128 + 26) and img.std() > 10
+
+
+def test_decode_report_spec_and_predict_modules_import_without_torch():
+    import subprocess
+    import sys
+
+    code = ("import sys\n"
+            "import pedrec.eval.decode, pedrec.eval.report, pedrec.eval.inference, pedrec.dataset.spec\n"
+            "import pedrec.predict, pedrec.draw, pedrec.commands.eval_cmd, pedrec.commands.predict_cmd\n"
+            "bad = [m for m in ('torch', 'mujoco', 'simgen') if m in sys.modules]\n"
+            "assert not bad, bad\n")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
