@@ -14,6 +14,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="output PNG")
     p.add_argument("--frames", type=int, default=12, help="number of frames on the sheet (default 12)")
     p.add_argument("--cols", type=int, default=4, help="frames per row (default 4)")
+    p.add_argument(
+        "--camera",
+        choices=("track", "fixed"),
+        default="track",
+        help="track: follow the pelvis; fixed: one view of the whole path (default track)",
+    )
     p.add_argument("--appearance-seed", type=int, default=0, help="seed of the humanoid's clothes and colours")
     p.set_defaults(func=run)
 
@@ -33,7 +39,9 @@ def run(args: argparse.Namespace) -> int:
     else:
         traj = solve_clip(args)
         body = traj.body_params()
-    sheet = render_sheet(traj, body, n_frames=args.frames, cols=args.cols, appearance_seed=args.appearance_seed)
+    sheet = render_sheet(
+        traj, body, n_frames=args.frames, cols=args.cols, appearance_seed=args.appearance_seed, camera=args.camera
+    )
     write_png(sheet, args.out)
     print(f"{args.clip}: {min(args.frames, len(traj))} frames -> {args.out} ({sheet.shape[1]}x{sheet.shape[0]})")
     return 0

@@ -31,8 +31,12 @@ def render_sheet(
     tile: tuple[int, int] = (240, 320),
     cols: int = 4,
     appearance_seed: int = 0,
+    camera: str = "track",
 ) -> np.ndarray:
     """The contact sheet as an (rows * H, cols * W, 3) uint8 BGR image; tile is (width, height) of one frame.
+
+    camera "track" follows the pelvis (pose detail); "fixed" frames the whole path from one place, so the
+    walking direction shows.
 
     MUJOCO_GL must already be set (simgen.render.backend.configure_backend) before this imports mujoco."""
     import cv2
@@ -44,6 +48,8 @@ def render_sheet(
 
     if len(traj) == 0:
         raise ValueError("empty trajectory: nothing to preview")
+    if camera not in ("track", "fixed"):
+        raise ValueError(f"camera must be 'track' or 'fixed', got {camera!r}")
     scene = scene_spec(floor=True)
     add_actor(scene, body, sample_appearance(appearance_seed), prefix="p0/")
     model = scene.compile()
@@ -58,12 +64,19 @@ def render_sheet(
     cam.azimuth = _heading_deg(traj.qpos) + CAMERA_SIDE_DEG + 180.0
     cam.elevation = -12.0
     cam.distance = 1.7 * body.height + 0.6
+    xy = traj.qpos[:, :2]
+    if camera == "fixed":
+        centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
+        extent = float(np.linalg.norm(xy.max(axis=0) - xy.min(axis=0)))
+        cam.distance = max(cam.distance, 1.6 * extent + 2.0)
+        cam.lookat[:] = [centre[0], centre[1], 0.5 * body.height]
     renderer = mujoco.Renderer(model, h, w)
     try:
         for k, i in enumerate(pick):
             data.qpos[sl] = traj.qpos[i]
             mujoco.mj_kinematics(model, data)
-            cam.lookat[:] = [traj.qpos[i, 0], traj.qpos[i, 1], 0.5 * body.height]
+            if camera == "track":
+                cam.lookat[:] = [traj.qpos[i, 0], traj.qpos[i, 1], 0.5 * body.height]
             renderer.update_scene(data, camera=cam)
             img = cv2.cvtColor(renderer.render(), cv2.COLOR_RGB2BGR)
             frame = int(traj.frames[i]) if traj.frames is not None else int(i)

@@ -97,3 +97,14 @@ def test_cli_preview_writes_png(tmp_path: Path) -> None:
     # the humanoid is in the picture: each tile has pixels that differ from the sky-and-floor background
     tile = img[:320, :240].astype(int)
     assert tile.std() > 10
+    fixed = tmp_path / "fixed.png"
+    assert main(["preview", str(traj_path), "--out", str(fixed), "--frames", "2", "--camera", "fixed"]) == 0
+    assert cv2.imread(str(fixed)).shape == (320, 4 * 240, 3)
+
+
+def test_preview_rejects_bad_camera(walk_clip) -> None:
+    from simgen.retarget.preview import render_sheet
+
+    traj = retarget_clip(walk_clip, BodyParams(), frames=np.arange(3))
+    with pytest.raises(ValueError, match="camera must be"):
+        render_sheet(traj, BodyParams(), camera="drone")
