@@ -303,3 +303,18 @@ def test_decode_report_spec_and_predict_modules_import_without_torch():
             "bad = [m for m in ('torch', 'mujoco', 'simgen') if m in sys.modules]\n"
             "assert not bad, bad\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def test_eval_cli_on_real_specs_fills_2d_keys(shared_data, tiny_checkpoint, tmp_path):
+    from pedrec.cli import main
+
+    ann = shared_data / "coco_sample" / "test_coco.json"
+    persons = shared_data / "real_persons" / "persons.json"
+    for spec in (f"coco:{ann}:{ann.parent}", f"real_persons:{persons}"):
+        out = tmp_path / spec.split(":")[0]
+        assert main(["eval", "--checkpoint", str(tiny_checkpoint), "--data", spec, "--out", str(out),
+                     "--limit", "4", "--bf16", "--no-progress"]) == 0
+        m = json.loads((out / "metrics.json").read_text())
+        assert m["n"] == 4 and 0.0 <= m["coco_ap"] <= 1.0 and 0.0 <= m["pck_0_2"] <= 1.0
+        assert m["mpjpe_mm"] is None and m["body_phi_mae"] is None and m["info"]["bf16"] is True
+        assert "## 2D pose" in (out / "report.md").read_text()
