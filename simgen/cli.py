@@ -8,6 +8,7 @@ from pedrec.cli_common import run
 
 #: Subcommand modules, each with ``register(subparsers)``. Only working commands are listed.
 SUBCOMMANDS: list[str] = [
+    "simgen.commands.render_cmd",
     "simgen.commands.validate_cmd",
     "simgen.commands.stats_cmd",
     "simgen.commands.retarget_cmd",

@@ -54,13 +54,14 @@ def plan_episode(cfg: ScenarioConfig, seed: int, shard: int, episode: int) -> Ep
     scene_id = shard * cfg.episodes_per_shard + episode
     planner = PLANNERS[cfg.kind]
     plan = planner(cfg, rng, scene_id)
-    T = cfg.frames_per_episode
+    T = plan.num_frames
     s = cfg.sensor
     plan.sensor = [
         sample_sensor(rng, s.noise_std, s.blur_share, s.blur_sigma_px, s.exposure, cfg.render.jpeg_quality)
         for _ in range(T)
     ]
-    plan.frame_indices = [t * cfg.frame_stride for t in range(T)]
+    if not plan.frame_indices:
+        plan.frame_indices = [t * cfg.frame_stride for t in range(T)]
     plan.backgrounds = _backgrounds(cfg, rng, T)
     return plan
 
@@ -119,9 +120,14 @@ def _action_of(clip: Clip, name: str) -> str:
 
 
 def _trajectory(
-    cfg: ScenarioConfig, rng: np.random.Generator, clip: Clip, body: BodyParams, look_around: bool
+    cfg: ScenarioConfig,
+    rng: np.random.Generator,
+    clip: Clip,
+    body: BodyParams,
+    look_around: bool,
+    frames: np.ndarray | None = None,
 ) -> np.ndarray:
-    frames = _clip_frames(cfg, clip, rng)
+    frames = _clip_frames(cfg, clip, rng) if frames is None else frames
     qpos = retarget_frames(clip, body, frames)
     if look_around:
         times = frames / clip.fps
@@ -184,24 +190,34 @@ def _u(rng: np.random.Generator, r: tuple[float, float]) -> float:
 
 def plan_circle(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> EpisodePlan:
     a = cfg.actors
+    T = cfg.frames_per_episode
     n = max(1, _count(cfg, rng))
     r0 = _u(rng, a.circle_radius_m)
+    omega = _u(rng, a.speed_mps) / r0  # one angular speed per episode: every actor laps in the same time
+    lap = a.circle_sampling == "lap"
+    if lap:  # the episode's frames spread evenly over one lap
+        lap_s = 2 * np.pi / omega
+        frames = np.unique(np.round(np.arange(T) * lap_s / T * cfg.fps).astype(np.int64))
+        duration = frames[-1] / cfg.fps + 0.5
+    else:
+        frames = None
+        duration = _duration(cfg)
     actors = []
     for k in range(n):
         radius = r0 + k * a.spacing_m
         clockwise = bool(rng.random() < 0.5)
         body, bseed, app, aseed = _body(cfg, rng)
-        clip = _procedural(
-            "walk_circle_cw" if clockwise else "walk_circle_ccw",
-            cfg,
-            rng,
+        speed = float(np.clip(omega * radius, 0.5, 2.2))
+        clip = MOTIONS["walk_circle_cw" if clockwise else "walk_circle_ccw"](
+            seed=int(rng.integers(0, 2**31)),
+            duration=max(duration, 1.0),
+            fps=cfg.fps,
             radius=radius,
-            speed=_u(rng, a.speed_mps),
+            speed=speed,
             start_angle_deg=float(rng.uniform(0, 360)),
         )
-        qpos = _trajectory(cfg, rng, clip, body, bool(rng.random() < a.look_around_share))
-        T = cfg.frames_per_episode
-        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, ["walk_circle"] * T, bseed, aseed))
+        qpos = _trajectory(cfg, rng, clip, body, bool(rng.random() < a.look_around_share), frames)
+        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, ["walk_circle"] * len(qpos), bseed, aseed))
     r_max = r0 + (n - 1) * a.spacing_m
     env = sample_environment(
         rng,
@@ -225,7 +241,11 @@ def plan_circle(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) ->
         _u(rng, cfg.camera.yaw_offset_deg) * 0.3,
         _u(rng, cfg.camera.pitch_deg),
     )
-    return EpisodePlan(scene_id, env, actors, [cam] * cfg.frames_per_episode, [])
+    n_frames = len(actors[0].qpos)
+    plan = EpisodePlan(scene_id, env, actors, [cam] * n_frames, [])
+    if frames is not None:
+        plan.frame_indices = [int(f) for f in frames]
+    return plan
 
 
 # --- rom --------------------------------------------------------------------------------------

@@ -65,12 +65,15 @@ class CameraConfig:
 @dataclass
 class ActorsConfig:
     count: IntRange = (1, 3)
-    motions: list[str] = field(default_factory=lambda: ["circle_walk"])  # built-in names (simgen.mocap.procedural)
+    motions: list[str] = field(default_factory=lambda: ["walk"])  # built-in names (simgen.mocap.procedural)
     clips: list[str] = field(default_factory=list)  # BVH / ASF+AMC files or folders; mixed with motions
     clip_share: float = field(default=0.5, metadata={"min": 0.0, "max": 1.0})  # share of actors on clips
     body_seeds: IntRange = (0, 100_000)  # body shapes drawn from this seed range (disjoint train/val)
     appearance_seeds: IntRange = (0, 100_000)
     circle_radius_m: Range = (1.5, 6.0)
+    # circle: "lap" spreads an episode's frames evenly over one lap (uniform body phi per actor),
+    # "video" renders consecutive frames every `frame_stride` motion frames.
+    circle_sampling: Literal["lap", "video"] = "lap"
     speed_mps: Range = (0.8, 1.7)
     look_around_share: float = field(default=0.4, metadata={"min": 0.0, "max": 1.0})  # head yaw/pitch overlay
     spacing_m: float = field(default=1.2, metadata={"min": 0.0, "max": 20.0})

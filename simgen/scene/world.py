@@ -224,7 +224,15 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
     _geom(wb, T.mjGEOM_PLANE, (extent, extent, 0.1), (0, 0, 0), material=ground, name="ground", castshadow=False)
     if env.layout == "street":
         road = _add_texture(spec, "road", _noise_texture(rng, env.road_rgb, 128, 9.0, 5.0), (extent / 3, 3))
-        _geom(wb, T.mjGEOM_BOX, (extent, env.road_width / 2, 0.002), (0, 0, 0.002), material=road, name="road", castshadow=False)
+        _geom(
+            wb,
+            T.mjGEOM_BOX,
+            (extent, env.road_width / 2, 0.002),
+            (0, 0, 0.002),
+            material=road,
+            name="road",
+            castshadow=False,
+        )
         walk = _add_texture(spec, "sidewalk", _tile_texture(rng, env.sidewalk_rgb, 128, 4), (extent / 1.5, 2))
         for side in (-1, 1):
             y = side * (env.road_width / 2 + env.sidewalk_width / 2)

@@ -61,8 +61,9 @@ def _label(plan, model, data, t, infos, renderer, use_rays=True, diagnostics=Non
         diag = {} if diagnostics is not None else None
         forward, head = body_forward(model, data, a.prefix), head_forward(model, data, a.prefix)
         settings = LabelSettings(1, 1)
-        out.append(label_actor(model, data, info, plan.cameras[t], forward, head, owner, geom_map, depth, settings,
-                               rays, diag))
+        out.append(
+            label_actor(model, data, info, plan.cameras[t], forward, head, owner, geom_map, depth, settings, rays, diag)
+        )
         if diagnostics is not None:
             diagnostics.append(diag.get("edge"))
     return out
