@@ -8,8 +8,9 @@ ground truth built from the samples (area = box w x h where no segment area exis
 
 Orientation frame: a checkpoint trained on allocentric (ray-relative) phi, flagged by
 ``extra["train_config"]["orientation_frame"] == "allocentric"`` (or ``extra["orientation_frame"]``), predicts
-allocentric phi; it is converted back to the camera frame with the GT hip position (sim, H36M) or the ray
-through the box centre (when K is known) before scoring, and the allocentric scores are reported beside.
+allocentric phi; it is converted back to the camera frame with the GT hip position (sim, H36M) before scoring,
+and the allocentric scores are reported beside. Samples without a hip position keep the prediction as it is,
+as the trainer (pedrec.train.data.to_frame) keeps their camera-frame labels.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from pedrec.eval.breakdown import action_breakdown, distance_breakdown
 from pedrec.eval.decode import Predictions
 from pedrec.eval.inference import Predictor, predict_samples
 from pedrec.eval.summary import metrics_dict, per_sample_errors
-from pedrec.geometry import allocentric_to_camera_phi, camera_to_allocentric_phi, unproject
+from pedrec.geometry import allocentric_to_camera_phi, camera_to_allocentric_phi
 from pedrec.skeleton import NUM_JOINTS
 
 ORIENTATION_FRAMES: tuple[str, ...] = ("camera", "allocentric")
@@ -49,7 +50,7 @@ class GroundTruth:
     has_body_phi: np.ndarray
     has_head_theta: np.ndarray
     has_head_phi: np.ndarray
-    position: np.ndarray  # (N, 3) hip position mm (NaN where unknown): GT or the box-centre ray
+    position: np.ndarray  # (N, 3) GT hip position mm, camera frame (NaN where unknown)
     position_known: np.ndarray  # (N,) the GT hip position exists
     bbox: np.ndarray
     actions: np.ndarray
@@ -76,13 +77,8 @@ class _Collector:
         r["head"].append(np.asarray(s.head_orientation, np.float64))
         for k in ("has_body_theta", "has_body_phi", "has_head_theta", "has_head_phi"):
             r[k].append(bool(getattr(s, k)))
-        pos, known = np.full(3, np.nan), False
-        if s.env_position is not None:
-            pos, known = np.asarray(s.env_position, np.float64), True
-        elif s.K is not None:
-            x, y, w, h = (float(v) for v in s.bbox)
-            pos = unproject(np.array([x + w / 2, y + h / 2]), np.array(1000.0), s.K)
-        r["position"].append(pos)
+        known = s.env_position is not None
+        r["position"].append(np.asarray(s.env_position, np.float64) if known else np.full(3, np.nan))
         r["position_known"].append(known)
         r["bbox"].append(np.asarray(s.bbox, np.float64))
         r["actions"].append(str(s.action))
@@ -118,15 +114,16 @@ class EvalResult:
 
 
 def orientation_frame_of(extra: dict[str, Any] | None) -> str:
-    """The orientation frame a checkpoint was trained on ('camera' unless its extra says 'allocentric')."""
+    """The orientation frame a checkpoint was trained on ('camera' unless its extra says 'allocentric').
+
+    Looked up in extra["config"] (pedrec.train's TrainConfig dict), extra["train_config"], then extra itself.
+    """
     extra = extra or {}
     frame = None
-    train_config = extra.get("train_config")
-    if isinstance(train_config, dict):
-        frame = train_config.get("orientation_frame")
-        data = train_config.get("data")
-        if frame is None and isinstance(data, dict):
-            frame = data.get("orientation_frame")
+    for key in ("config", "train_config"):
+        cfg = extra.get(key)
+        if frame is None and isinstance(cfg, dict):
+            frame = cfg.get("orientation_frame")
     frame = frame or extra.get("orientation_frame") or "camera"
     if frame not in ORIENTATION_FRAMES:
         raise ValueError(f"checkpoint orientation_frame {frame!r} is not one of {ORIENTATION_FRAMES}")
@@ -192,7 +189,7 @@ def coco_keypoints(pred: Predictions, rows: Sequence[int]) -> np.ndarray:
 
 
 def _to_camera(pred: Predictions, gt: GroundTruth) -> tuple[Predictions, tuple[np.ndarray, np.ndarray]]:
-    """Allocentric phi predictions -> camera frame where a hip position or ray is known."""
+    """Allocentric phi predictions -> camera frame where the GT hip position is known."""
     known = np.all(np.isfinite(gt.position), axis=1)
     out = Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, pred.body.copy(), pred.head.copy())
     for arr in (out.body, out.head):

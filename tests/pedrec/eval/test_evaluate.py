@@ -166,6 +166,7 @@ def test_oracle_gets_perfect_scores_on_sim_data(sim_dir, flip_test):
 def test_allocentric_checkpoint_is_converted_to_camera_frame(sim_dir):
     samples = _samples(sim_dir)
     assert orientation_frame_of({"train_config": {"orientation_frame": "allocentric"}}) == "allocentric"
+    assert orientation_frame_of({"config": {"orientation_frame": "allocentric", "seed": 0}}) == "allocentric"
     assert orientation_frame_of({}) == "camera"
     with pytest.raises(ValueError, match="orientation_frame"):
         orientation_frame_of({"orientation_frame": "world"})
