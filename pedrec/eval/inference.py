@@ -14,7 +14,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from pedrec.eval.decode import Predictions, decode_outputs, merge_flip, unflip_predictions
+from pedrec.eval.decode import Predictions, decode_outputs, merge_flip
 from pedrec.transforms.augment import normalize_image
 from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, crop_affine, warp_image
 
@@ -183,5 +183,5 @@ __all__ = [
     "predict_crops",
     "predict_image_boxes",
     "predict_samples",
-    "unflip_predictions",
+    "set_threads",
 ]

@@ -195,6 +195,20 @@ def test_coco_spec_oracle_ap_is_one_also_on_a_subset(shared_data):
     assert 0.0 < shifted.metrics["coco_ap"] < 0.9
 
 
+def test_mebow_spec_scores_body_phi_on_the_labelled_subset(shared_data, tmp_path):
+    ann = shared_data / "coco_sample" / "test_coco.json"
+    mebow = tmp_path / "val_hoe.json"
+    mebow.write_text(json.dumps({"785_442619": 0, "40083_198196": 90, "197388_531914": 355}))
+    ds, spec = open_samples(f"mebow:{mebow},coco={ann}")
+    samples = [ds[i] for i in range(len(ds))]
+    assert spec.kind == "mebow" and len(samples) == 3
+    assert sorted(float(s.body_orientation[1]) for s in samples) == [85.0, 90.0, 180.0]  # MEBOW deg + 90
+    r = evaluate_samples(Oracle(samples), samples, "mebow", coco_annotation_file=ann, progress=False)
+    m = r.metrics
+    assert m["body_phi_n"] == 3 and m["body_phi_mae"] < 1e-3 and m["body_theta_mae"] is None
+    assert m["coco_ap"] == pytest.approx(1.0)  # only the three evaluated persons count
+
+
 def _write_h36m(root, frames=2):
     """A minimal mmpose-layout H36M test split (no cameras file): two actions, the canonical pose 5 m away."""
     import cv2
