@@ -22,6 +22,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--bf16", action="store_true", help="bfloat16 autocast (fast on CPUs with AMX)")
     p.add_argument("--device", default="cpu", help="torch device (default cpu)")
     p.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
+    p.add_argument("--workers", type=int, default=0, help="threads decoding and cropping the next batch (default 0)")
     p.add_argument("--limit", type=int, default=None, help="evaluate only the first N samples")
     p.add_argument("--sim2real", metavar="DATA_DIR", help="also run the sim-to-real check on DATA_DIR "
                    "(coco_sample/ and real_persons/ of the shared data)")
@@ -44,7 +45,8 @@ def run(args: argparse.Namespace) -> int:
         from pedrec.eval.evaluate import evaluate
 
         result = evaluate(args.checkpoint, args.data, args.out, flip_test=args.flip_test, batch_size=args.batch_size,
-                          bf16=args.bf16, device=args.device, limit=args.limit, progress=not args.no_progress)
+                          bf16=args.bf16, device=args.device, limit=args.limit, progress=not args.no_progress,
+                          workers=args.workers)
         m = result.metrics
         shown = ", ".join(f"{k}={m[k]:.4g}" for k in ("mpjpe_mm", "body_phi_mae", "head_phi_mae", "coco_ap", "pck_0_2")
                           if m.get(k) is not None)

@@ -270,6 +270,7 @@ def evaluate_samples(
     coco_annotation_file: str | Path | None = None,
     limit: int | None = None,
     progress: bool = True,
+    workers: int = 0,
 ) -> EvalResult:
     """Predict and score a sequence of Samples of dataset `kind` (see :mod:`pedrec.dataset.spec`)."""
     if orientation_frame not in ORIENTATION_FRAMES:
@@ -283,9 +284,9 @@ def evaluate_samples(
         bar = tqdm(total=n, desc="eval", unit="person", leave=False)
     t0 = time.perf_counter()
     try:
-        pred, model_seconds = predict_samples(
+        pred, predict_seconds = predict_samples(
             predictor, (samples[i] for i in range(n)), flip_test=flip_test, batch_size=batch_size,
-            on_sample=collector, progress=bar,
+            on_sample=collector, progress=bar, workers=workers,
         )
     finally:
         if bar is not None:
@@ -298,7 +299,7 @@ def evaluate_samples(
     metrics, tables = score(pred, gt, kind, coco_annotation_file, allocentric)
     metrics["orientation_frame"] = orientation_frame
     metrics["flip_test"] = bool(flip_test)
-    info = {"kind": kind, "n": n, "wall_seconds": wall, "model_seconds": model_seconds,
+    info = {"kind": kind, "n": n, "wall_seconds": wall, "predict_seconds": predict_seconds,
             "persons_per_second": n / wall if wall > 0 else None}
     return EvalResult(metrics=metrics, predictions=pred, gt=gt, tables=tables, info=info, allocentric=allocentric)
 
@@ -314,6 +315,7 @@ def evaluate(
     device: str = "cpu",
     limit: int | None = None,
     progress: bool = True,
+    workers: int = 0,
 ) -> EvalResult:
     """Evaluate a checkpoint on a dataset spec and write metrics.json, report.md and predictions.npz to out_dir."""
     from pedrec.dataset.spec import open_samples
@@ -328,9 +330,9 @@ def evaluate(
     coco_file = spec.path if spec.kind == "coco" else (spec.options.get("coco") if spec.kind == "mebow" else None)
     result = evaluate_samples(
         predictor, samples, spec.kind, flip_test=flip_test, batch_size=batch_size, orientation_frame=frame,
-        coco_annotation_file=coco_file, limit=limit, progress=progress,
+        coco_annotation_file=coco_file, limit=limit, progress=progress, workers=workers,
     )
     result.info.update(checkpoint=str(checkpoint), data=data, device=device, bf16=bool(bf16),
-                       batch_size=int(batch_size))
+                       batch_size=int(batch_size), workers=int(workers))
     write_outputs(out_dir, result)
     return result

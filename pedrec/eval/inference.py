@@ -9,7 +9,7 @@ wraps a PedRecNet; tests plug in exact "oracle" predictors. Torch is imported on
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any, Protocol
 
 import numpy as np
@@ -112,16 +112,31 @@ def predict_image_boxes(
     return Predictions.concatenate(parts)
 
 
-def _cached_image(sample: Any, cache: dict) -> np.ndarray:
-    """Decode a sample's image once per consecutive run of samples sharing a loader target."""
-    loader = sample.image_loader
-    key = getattr(loader, "path", None)  # ImageFile loaders; other loaders are decoded every time
-    if key is not None and cache.get("key") == key:
-        return cache["image"]
-    image = sample.load_image()
-    if key is not None:
-        cache.update(key=key, image=image)
-    return image
+def _cached_image(sample: Any, cache: dict | None) -> np.ndarray:
+    """Decode a sample's image, once per run of consecutive samples from the same image file."""
+    key = getattr(sample.image_loader, "path", None)  # ImageFile loaders; others are decoded every time
+    if cache is None or key is None:
+        return sample.load_image()
+    if cache.get("key") != key:
+        cache.update(key=key, image=sample.load_image())
+    return cache["image"]
+
+
+def _prepare(sample: Any, input_size: tuple[int, int], flip_test: bool, cache: dict | None) -> tuple:
+    image = _cached_image(sample, cache)
+    crop = crop_box(image, sample.bbox, input_size)
+    return crop + (crop_box(image, sample.bbox, input_size, flip=True) if flip_test else ())
+
+
+def _batches(samples: Iterable[Any], size: int) -> Iterator[list[Any]]:
+    batch: list[Any] = []
+    for s in samples:
+        batch.append(s)
+        if len(batch) == size:
+            yield batch
+            batch = []
+    if batch:
+        yield batch
 
 
 def predict_samples(
@@ -131,47 +146,59 @@ def predict_samples(
     batch_size: int = 32,
     on_sample: Callable[[Any], None] | None = None,
     progress: Any = None,
+    workers: int = 0,
 ) -> tuple[Predictions, float]:
-    """Predict every Sample (its bbox on its image) in order -> (predictions, seconds spent in crops+model).
+    """Predict every Sample (its bbox on its image) in order -> (predictions, seconds spent predicting).
 
-    `on_sample` sees each sample as it is cropped (to gather labels in one pass); `progress` is an
-    optional tqdm-like object with ``update(n)``.
+    The seconds cover image decoding, cropping and the model, not reading the samples' labels.
+    `on_sample` sees each sample in order (to gather labels in one pass); `progress` is an optional
+    tqdm-like object with ``update(n)``. With `workers` > 0, images of the next batch are decoded and
+    cropped in that many threads while the model runs on the current one (OpenCV releases the GIL).
     """
     if batch_size < 1:
         raise ValueError(f"batch size must be >= 1, got {batch_size}")
+    if workers < 0:
+        raise ValueError(f"workers must be >= 0, got {workers}")
     parts: list[Predictions] = []
     cache: dict = {}
-    buf: list[tuple[np.ndarray, np.ndarray]] = []
-    fbuf: list[tuple[np.ndarray, np.ndarray]] = []
     seconds = 0.0
 
-    def flush() -> None:
-        nonlocal seconds
-        if not buf:
-            return
-        t0 = time.perf_counter()
-        flipped = (np.stack([c[0] for c in fbuf]), np.stack([c[1] for c in fbuf])) if flip_test else None
-        parts.append(
-            predict_crops(predictor, np.stack([c[0] for c in buf]), np.stack([c[1] for c in buf]), flip_test, flipped)
-        )
-        seconds += time.perf_counter() - t0
+    def run(prepared: list[tuple]) -> None:
+        flipped = (np.stack([c[2] for c in prepared]), np.stack([c[3] for c in prepared])) if flip_test else None
+        images, affines = np.stack([c[0] for c in prepared]), np.stack([c[1] for c in prepared])
+        parts.append(predict_crops(predictor, images, affines, flip_test, flipped))
         if progress is not None:
-            progress.update(len(buf))
-        buf.clear()
-        fbuf.clear()
+            progress.update(len(prepared))
 
-    for sample in samples:
-        if on_sample is not None:
-            on_sample(sample)
-        image = _cached_image(sample, cache)
-        t0 = time.perf_counter()
-        buf.append(crop_box(image, sample.bbox, predictor.input_size))
-        if flip_test:
-            fbuf.append(crop_box(image, sample.bbox, predictor.input_size, flip=True))
-        seconds += time.perf_counter() - t0
-        if len(buf) >= batch_size:
-            flush()
-    flush()
+    size = tuple(predictor.input_size)
+    if workers == 0:
+        for batch in _batches(samples, batch_size):
+            if on_sample is not None:
+                for s in batch:
+                    on_sample(s)
+            t0 = time.perf_counter()
+            run([_prepare(s, size, flip_test, cache) for s in batch])
+            seconds += time.perf_counter() - t0
+        return Predictions.concatenate(parts), seconds
+
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        pending: list | None = None
+        for batch in _batches(samples, batch_size):
+            if on_sample is not None:
+                for s in batch:
+                    on_sample(s)
+            t0 = time.perf_counter()
+            futures = [pool.submit(_prepare, s, size, flip_test, None) for s in batch]
+            if pending is not None:
+                run([f.result() for f in pending])
+            pending = futures
+            seconds += time.perf_counter() - t0
+        if pending is not None:
+            t0 = time.perf_counter()
+            run([f.result() for f in pending])
+            seconds += time.perf_counter() - t0
     return Predictions.concatenate(parts), seconds
 
 

@@ -145,11 +145,12 @@ def test_unflip_twice_is_identity_and_circular_mean_wraps():
     assert np.all(angular_error(merged.body[:, 1], p.body[:, 1]) < 1e-6)
 
 
-@pytest.mark.parametrize("flip_test", [False, True])
-def test_oracle_gets_perfect_scores_on_sim_data(sim_dir, flip_test):
+@pytest.mark.parametrize(("flip_test", "workers"), [(False, 0), (True, 0), (True, 2)])
+def test_oracle_gets_perfect_scores_on_sim_data(sim_dir, flip_test, workers):
     samples = _samples(sim_dir)
     oracle = Oracle(samples, flip_test=flip_test)
-    r = evaluate_samples(oracle, samples, "pedrec", flip_test=flip_test, batch_size=4, progress=False)
+    r = evaluate_samples(oracle, samples, "pedrec", flip_test=flip_test, batch_size=4, progress=False,
+                         workers=workers)
     m = r.metrics
     assert oracle.cursor == len(samples) == m["n"] == 6 and oracle.calls == 2
     assert m["joint_set"] == "all" and m["flip_test"] is flip_test
@@ -264,7 +265,7 @@ def test_eval_cli_writes_metrics_report_and_predictions(sim_dir, tiny_checkpoint
     for flip in (False, True):
         out = tmp_path / f"out_{flip}"
         args = ["eval", "--checkpoint", str(tiny_checkpoint), "--data", str(sim_dir), "--out", str(out),
-                "--batch-size", "4", "--no-progress"] + (["--flip-test"] if flip else [])
+                "--batch-size", "4", "--no-progress"] + (["--flip-test", "--workers", "2"] if flip else [])
         assert main(args) == 0
         m = json.loads((out / "metrics.json").read_text())
         for key in REQUIRED_KEYS:
