@@ -113,6 +113,29 @@ def orientation_rows(metrics: dict[str, Any], prefix: str = "") -> list[dict[str
     return [r for r in rows if r["MAE deg"] is not None]
 
 
+def paper_summary_row(metrics: dict[str, Any]) -> dict[str, Any]:
+    """One row like the paper's result tables: MPJPE and body/head phi Acc(22.5) %, Acc(45) %, MAE (deg).
+
+    Columns without a value are left out; an empty dict when nothing applies.
+    """
+    row: dict[str, Any] = {"MPJPE mm": metrics.get("mpjpe_mm")}
+    for part in ("body", "head"):
+        row[f"{part} phi Acc(22.5) %"] = _pct(metrics.get(f"{part}_phi_acc22_5"))
+        row[f"{part} phi Acc(45) %"] = _pct(metrics.get(f"{part}_phi_acc45"))
+        row[f"{part} phi MAE"] = metrics.get(f"{part}_phi_mae")
+    row["COCO AP"] = _pct(metrics.get("coco_ap"))
+    return {k: v for k, v in row.items() if v is not None}
+
+
+def action_mpjpe_row(action_rows: list[dict], metrics: dict[str, Any]) -> dict[str, Any]:
+    """MPJPE per action as one row (actions as columns) plus the mean of the per-action means (H36M layout)."""
+    row = {r["action"]: r["mpjpe_mm"] for r in action_rows if r["action"] != "all" and r.get("mpjpe_mm") is not None}
+    if not row:
+        return {}
+    row["mean"] = metrics.get("mpjpe_action_mean_mm")
+    return row
+
+
 def _breakdown_rows(rows: list[dict], group: str) -> list[dict[str, Any]]:
     out = []
     for r in rows:
@@ -142,6 +165,9 @@ def render_report(result: Any) -> str:
     if pps:
         lines.append(f"- speed: {pps:.1f} persons/s end to end ({info.get('wall_seconds', 0):.2f} s wall)")
     lines.append("")
+    summary = paper_summary_row(m)
+    if summary:
+        lines += ["## Summary (paper layout)", "", _table([summary], floatfmt=".1f"), ""]
     if m.get("mpjpe_mm") is not None:
         joints = "H36M-17 joints" if m.get("joint_set") == "h36m17" else "all 26 joints"
         lines += [f"## 3D pose ({joints}, hip-relative, mm)", ""]
@@ -162,6 +188,10 @@ def render_report(result: Any) -> str:
              "visibility acc %": _pct(m.get("visibility_acc"))}
     if any(v is not None for v in two_d.values()):
         lines += ["## 2D pose (GT boxes; PCK torso-normalised)", "", _table([two_d], floatfmt=".1f"), ""]
+    per_action = action_mpjpe_row(result.tables.get("action") or [], m)
+    if per_action:
+        lines += ["## MPJPE per action (mm; mean = mean of the per-action means)", "",
+                  _table([per_action], floatfmt=".1f"), ""]
     for name, group in (("action", "action"), ("distance", "distance")):
         rows = result.tables.get(name)
         if rows:

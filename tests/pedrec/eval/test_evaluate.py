@@ -278,6 +278,7 @@ def test_eval_cli_writes_metrics_report_and_predictions(sim_dir, tiny_checkpoint
         assert m["info"]["persons_per_second"] > 0
         report = (out / "report.md").read_text()
         assert "| label | Acc(5) % |" in report and "## Per action" in report and "## Per distance" in report
+        assert "## Summary (paper layout)" in report and "| stand | walk | mean |" in report
         with np.load(out / "predictions.npz", allow_pickle=False) as z:
             assert z["pred_joints_3d"].shape == (6, NUM_JOINTS, 3) and z["gt_actions"].shape == (6,)
             assert np.all((z["pred_body"][:, 1] >= 0) & (z["pred_body"][:, 1] < 360))
