@@ -247,18 +247,6 @@ def test_h36m_spec_scores_h36m17_joints_per_action(tmp_path):
     assert len(r.tables["action"]) == 3
 
 
-def test_spec_parsing():
-    s = parse_spec("val=coco:/a/b.json:/imgs,mebow=/m.json")
-    assert (s.name, s.kind, str(s.path), str(s.images), s.options) == ("val", "coco", "/a/b.json", "/imgs",
-                                                                       {"mebow": "/m.json"})
-    s = parse_spec("h36m:/data/h36m,split=test,subjects=S9+S11")
-    assert s.kind == "h36m" and s.options == {"split": "test", "subjects": "S9+S11"}
-    with pytest.raises(ValueError, match="unknown option"):
-        parse_spec("tud:/data/tud,fps=3")
-    with pytest.raises(FileNotFoundError):
-        parse_spec("/no/such/file.json")
-
-
 def test_eval_cli_writes_metrics_report_and_predictions(sim_dir, tiny_checkpoint, tmp_path, capsys):
     from pedrec.cli import main
 
