@@ -323,3 +323,27 @@ def test_eval_cli_on_real_specs_fills_2d_keys(shared_data, tiny_checkpoint, tmp_
         assert m["n"] == 4 and 0.0 <= m["coco_ap"] <= 1.0 and 0.0 <= m["pck_0_2"] <= 1.0
         assert m["mpjpe_mm"] is None and m["body_phi_mae"] is None and m["info"]["bf16"] is True
         assert "## 2D pose" in (out / "report.md").read_text()
+
+
+def test_flip_test_is_mirror_symmetric_with_a_real_model(tiny_checkpoint):
+    """Flip-test predictions on a mirrored image are the mirrored flip-test predictions of the original."""
+    from pedrec.eval.inference import load_predictor, predict_image_boxes
+    from pedrec.geometry import flip_joints_2d
+
+    predictor, _ = load_predictor(str(tiny_checkpoint))
+    rng = np.random.default_rng(3)
+    image = rng.integers(0, 255, (120, 160, 3), dtype=np.uint8)
+    width = image.shape[1]
+    box = [30.0, 12.0, 50.0, 90.0]
+    mirrored_box = [width - box[0] - box[2], box[1], box[2], box[3]]
+    p = predict_image_boxes(predictor, image, [box], flip_test=True)
+    q = predict_image_boxes(predictor, np.ascontiguousarray(image[:, ::-1]), [mirrored_box], flip_test=True)
+    np.testing.assert_allclose(q.joints_2d, flip_joints_2d(p.joints_2d, width), atol=0.05)
+    np.testing.assert_allclose(q.joints_3d, flip_joints_3d(p.joints_3d), atol=0.5)
+    np.testing.assert_allclose(q.visibility, flip_joint_flags(p.visibility), atol=1e-4)
+    assert np.all(angular_error(q.body[:, 1], flip_orientation(p.body)[:, 1]) < 0.05)
+    np.testing.assert_allclose(q.head[:, 0], p.head[:, 0], atol=0.05)
+    # Without the flip test the same property does not hold for a random network.
+    p1 = predict_image_boxes(predictor, image, [box])
+    q1 = predict_image_boxes(predictor, np.ascontiguousarray(image[:, ::-1]), [mirrored_box])
+    assert np.abs(q1.joints_3d - flip_joints_3d(p1.joints_3d)).max() > 1.0
