@@ -16,6 +16,7 @@ Several actors go into one scene with ``add_actor`` (MjSpec.attach with a name p
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -138,11 +139,16 @@ _HEAD_KEYS = np.array(
 )
 
 
-def _head_shape(z: np.ndarray) -> np.ndarray:
-    """(half depth, half width, x centre) of the head at heights z (shares of the head height)."""
+@functools.lru_cache(maxsize=1)
+def _head_interpolator():
     from scipy.interpolate import PchipInterpolator
 
-    return PchipInterpolator(_HEAD_KEYS[:, 0], _HEAD_KEYS[:, 1:], axis=0)(z)  # smooth, without overshoot
+    return PchipInterpolator(_HEAD_KEYS[:, 0], _HEAD_KEYS[:, 1:], axis=0)  # smooth, without overshoot
+
+
+def _head_shape(z: np.ndarray) -> np.ndarray:
+    """(half depth, half width, x centre) of the head at heights z (shares of the head height)."""
+    return _head_interpolator()(z)
 
 
 def _face_x(z: float, y: float) -> float:
@@ -203,10 +209,11 @@ def _rest_z(body: object) -> float:
 
 
 class _Builder:
-    def __init__(self, spec: object, body: BodyParams, appearance: Appearance) -> None:
+    def __init__(self, spec: object, body: BodyParams, appearance: Appearance, visual: bool = True) -> None:
         import mujoco
 
         self.mj = mujoco
+        self.with_visuals = visual
         self.spec = spec
         self.body = body
         self.app = appearance
@@ -218,6 +225,8 @@ class _Builder:
 
     # --- helpers ---
     def mesh_geom(self, b: object, part: str, name: str, mesh: meshes.Mesh, region: str | None = None) -> None:
+        if not self.with_visuals:
+            return
         region = region or self.regions[part]
         tex = mesh.texcoords
         garment = {"shirt": self.app.shirt, "trousers": self.app.trousers}.get(region)
@@ -230,6 +239,8 @@ class _Builder:
         self.visual(b, name, self.mj.mjtGeom.mjGEOM_MESH, region, meshname=f"mesh_{name}")
 
     def visual(self, b: object, name: str, gtype: object, region: str, **kw: object) -> None:
+        if not self.with_visuals:
+            return
         b.add_geom(
             name=f"vis_{name}",
             type=gtype,
@@ -520,14 +531,18 @@ class _Builder:
         self.site(toes, f"{side}_foot_end", (0.75 * tl, 0.0, -az + 0.06 * fl))
 
 
-def actor_spec(body: BodyParams | None = None, appearance: Appearance | None = None) -> object:
-    """A standalone ``mujoco.MjSpec`` holding one humanoid (names unprefixed) and its assets."""
+def actor_spec(body: BodyParams | None = None, appearance: Appearance | None = None, visual: bool = True) -> object:
+    """A standalone ``mujoco.MjSpec`` holding one humanoid (names unprefixed) and its assets.
+
+    ``visual=False`` leaves out the visual geoms and meshes (kinematics, sites and collision geoms only), which
+    is all inverse kinematics and physics need, and is several times faster to build.
+    """
     import mujoco
 
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
     spec.modelname = "humanoid"
-    _Builder(spec, body or BodyParams(), appearance or Appearance()).build()
+    _Builder(spec, body or BodyParams(), appearance or Appearance(), visual=visual).build()
     return spec
 
 

@@ -29,6 +29,7 @@ class ActorInfo:
     site_ids: np.ndarray  # (26,) site ids of the PedRec joints
     geom_ids: np.ndarray  # all geoms of the actor
     adjacent_geoms: list[frozenset[int]]  # per joint: geoms of the site's body, its parent and children
+    adjacency: np.ndarray  # (26, ngeom + 1) bool, the same as a matrix (last column: no geom)
     surface: np.ndarray  # (26,) bool
     body_id: int = 0
     appearance_id: int = 0
@@ -78,6 +79,9 @@ def actor_info(
             near.add(int(model.body_parentid[b]))
         adjacent.append(frozenset(g for nb in near if nb in body_geoms for g in body_geoms[nb]))
     surface = np.array([n in SURFACE_JOINTS for n in JOINT_NAMES])
+    adjacency = np.zeros((NUM_JOINTS, model.ngeom + 1), dtype=bool)
+    for j, geoms in enumerate(adjacent):
+        adjacency[j, list(geoms)] = True
     meshes = []
     for g in geom_ids:
         if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
@@ -87,7 +91,7 @@ def actor_info(
             step = max(1, len(verts) // 200)  # a subset of the hull is plenty for a box
             meshes.append((int(g), verts[::step]))
     return ActorInfo(
-        track_id, prefix, site_ids, geom_ids, adjacent, surface, root_body=root, mesh_vertices=meshes, **meta
+        track_id, prefix, site_ids, geom_ids, adjacent, adjacency, surface, root_body=root, mesh_vertices=meshes, **meta
     )
 
 
@@ -175,7 +179,7 @@ def label_actor(
         depth,
         actor.track_id,
         actor.surface,
-        actor.adjacent_geoms,
+        actor.adjacency,
         resolve,
     )
     if diagnostics is not None:

@@ -40,6 +40,31 @@ class JointVisibility:
         return self.in_frame & ~self.occluded & ~self.self_occluded
 
 
+def classify(
+    joint_depth_m: np.ndarray,
+    surface: np.ndarray,
+    hit_owner: np.ndarray,
+    hit_adjacent: np.ndarray,
+    hit_depth_m: np.ndarray,
+    track_id: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(occluded, self_occluded) of joints given what lies first along their viewing rays (arrays, same shape).
+
+    `hit_owner` is the track id owning the first surface hit (SCENERY for scenery, BACKGROUND for nothing),
+    `hit_adjacent` whether that hit is one of the joint's adjacent body parts, `hit_depth_m` its depth along the
+    camera axis. The one rule behind the depth-map labels and the mj_ray cross-check.
+    """
+    hit_depth_m = np.asarray(hit_depth_m, dtype=np.float64)
+    joint_depth_m = np.asarray(joint_depth_m, dtype=np.float64)
+    own = np.asarray(hit_owner) == track_id
+    surface = np.asarray(surface, dtype=bool)
+    in_front = (np.asarray(hit_owner) != BACKGROUND) & (hit_depth_m < joint_depth_m - DEPTH_EPS_M)
+    in_front &= ~surface | (hit_depth_m < joint_depth_m - SURFACE_EPS_M)
+    occluded = in_front & ~own
+    self_occluded = in_front & own & (surface | ~np.asarray(hit_adjacent, dtype=bool))
+    return occluded, self_occluded
+
+
 def classify_joint(
     joint_depth_m: float,
     surface: bool,
@@ -49,22 +74,16 @@ def classify_joint(
     track_id: int,
     adjacent_geoms: frozenset[int] | set[int],
 ) -> tuple[bool, bool]:
-    """(occluded, self_occluded) of one joint given what lies first along its viewing ray.
-
-    `hit_owner` is the track id owning the first surface hit (-1 for scenery, -2 for nothing),
-    `hit_geom` its geom id (-1 if not a geom), `hit_depth_m` its depth along the camera axis.
-    The same rule serves the depth-map labeler and the mj_ray cross-check.
-    """
-    if hit_owner == -2 or hit_depth_m >= joint_depth_m - DEPTH_EPS_M:
-        return False, False
-    own = hit_owner == track_id
-    if surface:
-        if hit_depth_m >= joint_depth_m - SURFACE_EPS_M:
-            return False, False
-        return (not own), own
-    if own:
-        return False, hit_geom not in adjacent_geoms
-    return True, False
+    """:func:`classify` for one joint, with the hit geom id and the joint's set of adjacent geoms."""
+    occ, self_occ = classify(
+        np.array([joint_depth_m]),
+        np.array([surface]),
+        np.array([hit_owner]),
+        np.array([hit_geom in adjacent_geoms]),
+        np.array([hit_depth_m]),
+        track_id,
+    )
+    return bool(occ[0]), bool(self_occ[0])
 
 
 def joint_visibility(
@@ -75,13 +94,14 @@ def joint_visibility(
     depth_map: np.ndarray,
     track_id: int,
     surface: np.ndarray,
-    adjacent_geoms: list[frozenset[int]],
+    adjacency: np.ndarray,
     resolve: Callable[[int], tuple[bool, bool]] | None = None,
 ) -> JointVisibility:
     """Visibility of one actor's joints.
 
     uv (J,2) pixels (corner origin), depth_m (J,) camera-axis depth of each joint; owner_map (H,W) track id per
-    pixel (-1 scenery, -2 background), geom_map (H,W) geom id per pixel (-1 otherwise), depth_map (H,W) metres.
+    pixel (SCENERY, BACKGROUND otherwise), geom_map (H,W) geom id per pixel (-1 otherwise), depth_map (H,W) metres;
+    adjacency (J, ngeom + 1) bool: geom g is adjacent to joint j (last column: no geom).
     `resolve(j)` -> (occluded, self_occluded) decides joints on edges; without it the nearest pixel decides.
     """
     H, W = depth_map.shape
@@ -91,40 +111,25 @@ def joint_visibility(
     occ = np.zeros(J, bool)
     self_occ = np.zeros(J, bool)
     ambiguous = np.zeros(J, bool)
-    for j in np.flatnonzero(in_frame):
-        u, v = float(uv[j, 0]), float(uv[j, 1])
-        c0, r0 = int(np.floor(u - 0.5)), int(np.floor(v - 0.5))
-        answers = set()
-        for row in (min(max(r0, 0), H - 1), min(max(r0 + 1, 0), H - 1)):
-            for col in (min(max(c0, 0), W - 1), min(max(c0 + 1, 0), W - 1)):
-                answers.add(
-                    classify_joint(
-                        float(depth_m[j]),
-                        bool(surface[j]),
-                        int(owner_map[row, col]),
-                        int(geom_map[row, col]),
-                        float(depth_map[row, col]),
-                        track_id,
-                        adjacent_geoms[j],
-                    )
-                )
-        if len(answers) == 1:
-            occ[j], self_occ[j] = answers.pop()
-            continue
-        ambiguous[j] = True
-        if resolve is not None:
+    idx = np.flatnonzero(in_frame)
+    if idx.size == 0:
+        return JointVisibility(in_frame, occ, self_occ, ambiguous)
+    u, v = uv[idx, 0], uv[idx, 1]
+    c0, r0 = np.floor(u - 0.5).astype(np.int64), np.floor(v - 0.5).astype(np.int64)
+    # the four pixel centres around each joint, then the pixel that contains it (nearest centre)
+    cols = np.clip(np.stack([c0, c0 + 1, c0, c0 + 1, u.astype(np.int64)], axis=1), 0, W - 1)
+    rows = np.clip(np.stack([r0, r0, r0 + 1, r0 + 1, v.astype(np.int64)], axis=1), 0, H - 1)
+    geoms = geom_map[rows, cols]
+    adjacent = adjacency[idx[:, None], np.where(geoms >= 0, geoms, adjacency.shape[1] - 1)]
+    o, s = classify(
+        depth_m[idx, None], surface[idx, None], owner_map[rows, cols], adjacent, depth_map[rows, cols], track_id
+    )
+    corners_agree = (o[:, :4] == o[:, :1]).all(axis=1) & (s[:, :4] == s[:, :1]).all(axis=1)
+    occ[idx], self_occ[idx] = o[:, 4], s[:, 4]
+    ambiguous[idx] = ~corners_agree
+    if resolve is not None:
+        for j in idx[~corners_agree]:
             occ[j], self_occ[j] = resolve(int(j))
-        else:
-            col, row = int(u), int(v)
-            occ[j], self_occ[j] = classify_joint(
-                float(depth_m[j]),
-                bool(surface[j]),
-                int(owner_map[row, col]),
-                int(geom_map[row, col]),
-                float(depth_map[row, col]),
-                track_id,
-                adjacent_geoms[j],
-            )
     return JointVisibility(in_frame, occ, self_occ, ambiguous)
 
 

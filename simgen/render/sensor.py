@@ -58,16 +58,18 @@ def fit_background(photo: np.ndarray, width: int, height: int, rng: np.random.Ge
 def apply_sensor(
     rgb: np.ndarray, fx: SensorEffects, background: np.ndarray | None = None, background_mask: np.ndarray | None = None
 ) -> np.ndarray:
-    """Composite the background photo where `background_mask` is set, then exposure, blur and noise."""
-    img = rgb.astype(np.float32)
+    """Composite the background photo where `background_mask` is set, then exposure, blur and noise (uint8)."""
+    img = rgb
     if background is not None and background_mask is not None:
-        mask = background_mask.astype(np.float32)
-        mask = cv2.GaussianBlur(mask, (3, 3), 0.6)[..., None]  # soften the composite edge
-        img = img * (1 - mask) + background.astype(np.float32) * mask
+        alpha = cv2.GaussianBlur(background_mask.astype(np.float32), (3, 3), 0.6)[..., None]  # soft edge
+        img = (img * (1 - alpha) + background * alpha + 0.5).astype(np.uint8)
     if fx.exposure != 1.0:
-        img *= fx.exposure
+        img = cv2.convertScaleAbs(img, alpha=fx.exposure)
     if fx.blur_sigma > 0:
         img = cv2.GaussianBlur(img, (0, 0), fx.blur_sigma)
     if fx.noise_std > 0:
-        img += np.random.default_rng(fx.seed).normal(0, fx.noise_std, img.shape).astype(np.float32)
-    return np.clip(img + 0.5, 0, 255).astype(np.uint8)
+        noise = np.empty(img.shape, np.int16)
+        cv2.setRNGSeed(fx.seed)  # OpenCV's generator is several times faster than numpy's here
+        cv2.randn(noise, 0.0, float(fx.noise_std))
+        img = cv2.add(img, noise, dtype=cv2.CV_8U)
+    return np.ascontiguousarray(img)

@@ -35,7 +35,6 @@ _MODEL_CACHE: OrderedDict[str, object] = OrderedDict()
 
 def ik_model(body: BodyParams) -> object:
     """A compiled MjModel of one humanoid without visual meshes (kinematics, sites and collision geoms only)."""
-    import mujoco
 
     from simgen.humanoid.mjcf import actor_spec
 
@@ -43,13 +42,7 @@ def ik_model(body: BodyParams) -> object:
     if key in _MODEL_CACHE:
         _MODEL_CACHE.move_to_end(key)
         return _MODEL_CACHE[key]
-    spec = actor_spec(body)
-    for g in list(spec.geoms):
-        if g.type == mujoco.mjtGeom.mjGEOM_MESH:
-            spec.delete(g)
-    for m in list(spec.meshes):
-        spec.delete(m)
-    model = spec.compile()
+    model = actor_spec(body, visual=False).compile()
     _MODEL_CACHE[key] = model
     while len(_MODEL_CACHE) > 8:
         _MODEL_CACHE.popitem(last=False)

@@ -1,0 +1,124 @@
+"""Render throughput: the whole simgen pipeline against the bare MuJoCo renderer, measured side by side.
+
+pipeline_fps   labelled person-frames per second of render_shard (plan + retarget + render + label + sensor
+               effects + encode + write), one process
+renderer_fps   the same person-frames per second when only drawing the same scenes with the same settings:
+               compile each episode's model, create the renderer, pose every frame and render RGB,
+               segmentation and depth (everything the labels need), one process
+ratio          pipeline_fps / renderer_fps (target >= 0.85)
+two_process_speedup   time of 2 shards in one process / time of the same 2 shards in 2 processes (target >= 1.7)
+
+Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 48] [--set k=v ...]
+Prints one JSON object.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import os
+import platform
+import sys
+import tempfile
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("LP_NUM_THREADS", "1")
+
+
+def bare_render(cfg, seed: int, shard: int) -> int:
+    """Draw the shard's episodes with the bare renderer; returns the number of rendered frames."""
+    import mujoco
+
+    from simgen.episode import CAMERA_NAME, build_scene, pose_frame
+    from simgen.pipeline import render_settings
+    from simgen.render.renderer import FrameRenderer
+    from simgen.scenarios import plan_episode
+
+    plans = [plan_episode(cfg, seed, shard, e) for e in range(cfg.episodes_per_shard)]  # not timed
+    t0 = time.perf_counter()
+    frames = 0
+    for plan in plans:
+        model = build_scene(plan)
+        data = mujoco.MjData(model)
+        with FrameRenderer(model, render_settings(cfg)) as r:
+            for t in range(plan.num_frames):
+                pose_frame(model, data, plan, t)
+                r.render(data, CAMERA_NAME)
+                frames += 1
+    return frames, time.perf_counter() - t0
+
+
+def _shard_job(args) -> float:
+    cfg_dict, seed, shard, out = args
+    os.environ["LP_NUM_THREADS"] = "1"
+    from simgen.pipeline import render_shard
+
+    t0 = time.perf_counter()
+    render_shard(cfg_dict, seed, shard, out)
+    return time.perf_counter() - t0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenario", default="circle")
+    ap.add_argument("--frames", type=int, default=48, help="frames per episode")
+    ap.add_argument("--episodes", type=int, default=1, help="episodes per shard")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--set", dest="overrides", action="append", default=[])
+    args = ap.parse_args(argv)
+
+    from pedrec.config import to_dict
+    from simgen.pipeline import render_shard
+    from simgen.scene.scenario import load_scenario
+
+    cfg = load_scenario(
+        args.scenario,
+        [f"frames_per_episode={args.frames}", f"episodes_per_shard={args.episodes}", "shards=4", *args.overrides],
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        render_shard(cfg, args.seed, 3, os.path.join(tmp, "warm"))  # imports, caches, GL start-up
+        # pipeline and bare renderer on the same two shards, interleaved to share the machine's noise
+        pipe_t = bare_t = 0.0
+        records = frames = 0
+        for shard in (0, 1):
+            t0 = time.perf_counter()
+            info = render_shard(cfg, args.seed, shard, os.path.join(tmp, "pipe"))
+            pipe_t += time.perf_counter() - t0
+            records += info.records
+            n, dt = bare_render(cfg, args.seed, shard)
+            bare_t += dt
+            frames += n
+        # two processes against one, on the same two shards
+        ctx = mp.get_context("spawn")
+        cfg_dict = to_dict(cfg)
+        jobs = [(cfg_dict, args.seed, s, os.path.join(tmp, f"mp{s}")) for s in (0, 1)]
+        with ctx.Pool(2) as pool:
+            pool.map(_shard_job, [(cfg_dict, args.seed, 3, os.path.join(tmp, "warm2"))] * 2)  # warm both workers
+            t0 = time.perf_counter()
+            pool.map(_shard_job, jobs, chunksize=1)
+            parallel = time.perf_counter() - t0
+        sequential = pipe_t  # the same two shards, one process
+    result = {
+        "scenario": cfg.name,
+        "width": cfg.render.width,
+        "height": cfg.render.height,
+        "frames": frames,
+        "person_frames": records,
+        "pipeline_fps": records / pipe_t,
+        "renderer_fps": records / bare_t,
+        "ratio": bare_t / pipe_t,
+        "pipeline_frames_per_s": frames / pipe_t,
+        "renderer_frames_per_s": frames / bare_t,
+        "two_process_speedup": sequential / parallel,
+        "cpu_count": os.cpu_count(),
+        "machine": platform.processor() or platform.machine(),
+        "python": sys.version.split()[0],
+    }
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
