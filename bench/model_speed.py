@@ -1,7 +1,8 @@
 """PedRecNet speed against its bare backbone: forward (inference) and forward+backward samples/s.
 
-Training figures time forward + loss + backward (no optimizer step) on one fixed random batch; PedRecNet uses
-the full PedRecLoss with every label on, the bare backbone the mean of its feature map. Prints JSON with
+Each figure is the best of --rounds alternating rounds of --iterations steps. Training figures time
+forward + loss + backward (no optimizer step) on one fixed random batch; PedRecNet uses the full PedRecLoss
+with every label on, the bare backbone the mean of its feature map. Prints JSON with
 pedrecnet_train_sps, backbone_train_sps, ratio (= pedrecnet / backbone, training), pedrecnet_infer_sps and
 backbone_infer_sps.
 
@@ -74,7 +75,8 @@ def main() -> None:
     p.add_argument("--size", type=parse_size, default=(256, 192), help="HxW (multiples of 32), default 256x192")
     p.add_argument("--deconv", type=int, default=256, help="deconv channels (256 in the paper)")
     p.add_argument("--iterations", type=int, default=5)
-    p.add_argument("--warmup", type=int, default=2)
+    p.add_argument("--warmup", type=int, default=2, help="untimed iterations before the first round")
+    p.add_argument("--rounds", type=int, default=3, help="alternating timing rounds; the best round counts")
     p.add_argument("--bf16", action="store_true", help="bf16 autocast")
     p.add_argument("--no-channels-last", action="store_true", help="keep NCHW (default: channels_last)")
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: leave the default)")
@@ -126,16 +128,27 @@ def main() -> None:
         "threads": torch.get_num_threads(),
         "cpu": platform.processor() or platform.machine(),
         "iterations": args.iterations,
+        "rounds": args.rounds,
         "pedrecnet_params": count_parameters(model),
         "backbone_params": count_parameters(backbone),
     }
-    result["pedrecnet_train_sps"] = samples_per_s(train_model, args.batch, args.iterations, args.warmup, device)
-    result["backbone_train_sps"] = samples_per_s(train_backbone, args.batch, args.iterations, args.warmup, device)
-    result["ratio"] = result["pedrecnet_train_sps"] / result["backbone_train_sps"]
-    model.eval()
-    backbone.eval()
-    result["pedrecnet_infer_sps"] = samples_per_s(infer(model), args.batch, args.iterations, args.warmup, device)
-    result["backbone_infer_sps"] = samples_per_s(infer(backbone), args.batch, args.iterations, args.warmup, device)
+    # Alternate the two in rounds and keep each one's best round: on a shared machine a burst of load
+    # then hits both alike instead of biasing the ratio.
+    best = dict.fromkeys(
+        ("pedrecnet_train_sps", "backbone_train_sps", "pedrecnet_infer_sps", "backbone_infer_sps"), 0.0
+    )
+    for r in range(args.rounds):
+        warm = args.warmup if r == 0 else 0
+        model.train()
+        backbone.train()
+        for key, fn in (("pedrecnet_train_sps", train_model), ("backbone_train_sps", train_backbone)):
+            best[key] = max(best[key], samples_per_s(fn, args.batch, args.iterations, warm, device))
+        model.eval()
+        backbone.eval()
+        for key, fn in (("pedrecnet_infer_sps", infer(model)), ("backbone_infer_sps", infer(backbone))):
+            best[key] = max(best[key], samples_per_s(fn, args.batch, args.iterations, warm, device))
+    result.update(best)
+    result["ratio"] = best["pedrecnet_train_sps"] / best["backbone_train_sps"]
     for key in ("pedrecnet_train_sps", "backbone_train_sps", "ratio", "pedrecnet_infer_sps", "backbone_infer_sps"):
         result[key] = round(float(result[key]), 3)
     print(json.dumps(result, indent=1))

@@ -1,5 +1,8 @@
 """Compare the orientation losses ("bins_ce" vs the paper's "softargmax_l1") on a synthetic phi task.
 
+Variants: bins_ce (circular read-out, the default), softargmax_l1 with the circular read-out, and
+softargmax_l1_linear (linear read-out: the reference's setup).
+
 Each crop shows a two-tone ellipse (warm front half, cool back half) on a noisy background; its image-plane
 direction is the body phi label. Both runs train the same PedRecNet from the same random init on the same
 image stream for the same number of steps, with only the orientation labels on, then report body-phi MAE and
@@ -78,14 +81,23 @@ def evaluate(model: PedRecNet, images: torch.Tensor, phi: torch.Tensor, bf16: bo
     }
 
 
-def train(loss_name: str, args: argparse.Namespace, val: tuple[torch.Tensor, torch.Tensor]) -> dict:
+#: name -> (orientation_loss, orientation_readout); "softargmax_l1_linear" is the reference exactly.
+VARIANTS: dict[str, tuple[str, str]] = {
+    "bins_ce": ("bins_ce", "circular"),
+    "softargmax_l1": ("softargmax_l1", "circular"),
+    "softargmax_l1_linear": ("softargmax_l1", "linear"),
+}
+
+
+def train(variant: str, args: argparse.Namespace, val: tuple[torch.Tensor, torch.Tensor]) -> dict:
     torch.manual_seed(args.seed)
     cfg = ModelConfig(
         backbone=args.backbone,
         input_height=args.size,
         input_width=args.size,
         deconv_channels=args.deconv,
-        orientation_loss=loss_name,
+        orientation_loss=VARIANTS[variant][0],
+        orientation_readout=VARIANTS[variant][1],
     )
     model = PedRecNet(cfg).train().to(memory_format=torch.channels_last)
     loss_fn = PedRecLoss.from_config(cfg, uncertainty=False)
@@ -119,15 +131,13 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--bf16", action="store_true", help="bf16 autocast (fast on CPUs with AMX)")
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--variants", nargs="+", choices=sorted(VARIANTS), default=list(VARIANTS))
     args = p.parse_args()
     torch.set_num_threads(args.threads)
     val = make_crops(args.val, args.size, torch.Generator().manual_seed(12345))
     result = {"settings": {k: v for k, v in vars(args).items()}, "chance_mae_deg": 90.0}
-    for name in ("bins_ce", "softargmax_l1"):
+    for name in args.variants:
         result[name] = train(name, args, val)
-    result["mae_ratio_l1_over_ce"] = round(
-        result["softargmax_l1"]["final"]["mae_deg"] / max(result["bins_ce"]["final"]["mae_deg"], 1e-6), 2
-    )
     print(json.dumps(result, indent=1))
 
 

@@ -155,3 +155,12 @@ def test_same_seed_same_model(tiny_config):
     x = torch.randn(1, 3, 64, 64)
     with torch.no_grad():
         torch.testing.assert_close(a(x).joints_3d, b(x).joints_3d, rtol=0, atol=0)
+
+
+def test_model_config_works_as_a_yaml_config_schema():
+    from pedrec.config import ConfigError, from_dict
+
+    cfg = from_dict({"backbone": "resnet34", "input_height": 128, "input_width": 96, "pretrained": None}, ModelConfig)
+    assert cfg == ModelConfig(backbone="resnet34", input_height=128, input_width=96)
+    with pytest.raises(ConfigError, match="input_width"):
+        from_dict({"input_width": 100}, ModelConfig, source="model.yaml")
