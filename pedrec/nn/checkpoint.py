@@ -21,16 +21,38 @@ FORMAT = "pedrec-checkpoint"
 VERSION = 1
 
 
+_PLAIN = (str, int, float, bool, type(None), torch.Tensor, torch.Size, torch.dtype, torch.device)
+
+
+def _check_plain(value: Any, where: str) -> None:
+    """Raise TypeError naming the key path of anything torch.load(weights_only=True) would refuse."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            if not isinstance(k, (str, int, float, bool, type(None))):
+                raise TypeError(f"checkpoint {where}: key {k!r} of type {type(k).__name__} is not allowed")
+            _check_plain(v, f"{where}[{k!r}]")
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            _check_plain(v, f"{where}[{i}]")
+    elif not isinstance(value, _PLAIN):
+        raise TypeError(
+            f"checkpoint {where}: {type(value).__name__} is not allowed (only tensors, state dicts and plain "
+            "containers; convert numpy arrays with torch.from_numpy or .tolist())"
+        )
+
+
 def save(path: str | Path, model: nn.Module, model_config: ModelConfig, extra: dict[str, Any] | None = None) -> Path:
     """Write the checkpoint to ``path`` via a temporary file in the same folder and os.replace."""
     path = Path(path)
+    extra = dict(extra or {})
+    _check_plain(extra, "extra")
     path.parent.mkdir(parents=True, exist_ok=True)
     payload = {
         "format": FORMAT,
         "version": VERSION,
         "model_config": model_config.to_dict(),
         "model_state": {k: v.detach().cpu() for k, v in model.state_dict().items()},
-        "extra": dict(extra or {}),
+        "extra": extra,
     }
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     try:

@@ -64,3 +64,16 @@ def test_load_refuses_pickled_objects_and_foreign_files(tmp_path, tiny_config):
     checkpoint.save(mismatch, other, tiny_config)  # weights of another width under this config
     with pytest.raises(ValueError, match="do not fit"):
         checkpoint.load(mismatch)
+
+
+def test_save_rejects_values_weights_only_load_would_refuse(tmp_path, tiny_config):
+    import numpy as np
+
+    model = PedRecNet(tiny_config)
+    with pytest.raises(TypeError, match=r"extra\['rng'\]\['numpy'\]: ndarray"):
+        checkpoint.save(tmp_path / "ck.pt", model, tiny_config, {"rng": {"numpy": np.zeros(3)}})
+    assert list(tmp_path.iterdir()) == []  # nothing written
+    sched_opt = torch.optim.SGD(model.head_2d.parameters(), lr=0.1)
+    sched = torch.optim.lr_scheduler.OneCycleLR(sched_opt, max_lr=0.1, total_steps=10)
+    checkpoint.save(tmp_path / "ck.pt", model, tiny_config, {"scheduler": sched.state_dict()})
+    assert checkpoint.load(tmp_path / "ck.pt")[1]["scheduler"]["total_steps"] == 10
