@@ -23,7 +23,7 @@ camera:
   speed_mps: [2.0, 8.0]
 actors:
   count: [3, 6]
-  motions: [walk, walk, run, look_around, hitchhike, wave, turn_in_place]
+  motions: [walk, walk, run, look_around, hitchhike, wave, turn_in_place, trip_fall]
   body_seeds: [200000, 300000]         # disjoint from the training scenarios' default range
   appearance_seeds: [200000, 300000]
   look_around_share: 0.3

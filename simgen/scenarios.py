@@ -24,7 +24,7 @@ from simgen.render.sensor import fit_background, sample_sensor
 from simgen.scene.actors import add_head_motion, find_clips, load_clip, place, retarget_frames
 from simgen.scene.camera import CameraPose, look_at
 from simgen.scene.scenario import ScenarioConfig
-from simgen.scene.world import EnvironmentParams, sample_environment, sample_props
+from simgen.scene.world import PARKED_CAR_OFFSET, EnvironmentParams, sample_environment, sample_props
 
 #: Action labels of all scenarios (the manifest's table; persons/action indexes it).
 ACTIONS: tuple[str, ...] = (
@@ -39,9 +39,9 @@ ACTIONS: tuple[str, ...] = (
     "rom",
     "cross",
     "mocap",
+    "trip_fall",
 )
 IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png")
-HIP_HEIGHT_SHARE = 0.53  # hip joint height as a share of body height, for aiming cameras
 
 
 def episode_rng(seed: int, shard: int, episode: int) -> np.random.Generator:
@@ -310,7 +310,9 @@ def plan_c01(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> Ep
     T = cfg.frames_per_episode
     duration = (T - 1) * cfg.frame_stride / cfg.fps
     speed = _u(rng, cfg.camera.speed_mps)
-    lane_y = -env.road_width / 4 if rng.random() < 0.5 else env.road_width / 4
+    # the camera car drives between the cars parked along both kerbs (world.PARKED_CAR_OFFSET from the kerb)
+    lane_offset = max(0.6, env.road_width / 2 - PARKED_CAR_OFFSET - 2.1)
+    lane_y = -lane_offset if rng.random() < 0.5 else lane_offset
     direction = 1.0 if lane_y < 0 else -1.0  # drive on the right
     x0 = -direction * (speed * duration) / 2
     height = _u(rng, cfg.camera.height_m)
@@ -329,9 +331,19 @@ def plan_c01(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> Ep
     actors, clear = [], []
     for k in range(n):
         body, bseed, app, aseed = _body(cfg, rng)
-        clip, action = _motion_clip(cfg, rng, cfg.actors.motions, clips)
+        trip = bool(cfg.actors.motions) and cfg.actors.motions[int(rng.integers(0, len(cfg.actors.motions)))] == (
+            "trip_fall"
+        )
+        if trip:
+            clip, action = _procedural("walk", cfg, rng), "walk"
+        else:
+            clip, action = _motion_clip(
+                cfg, rng, [m for m in cfg.actors.motions if m != "trip_fall"] or ["walk"], clips
+            )
         name = action if action in C01_PLACEMENT else "walk"
         where, heading = C01_PLACEMENT.get(clip.name, C01_PLACEMENT.get(name, ("sidewalk", "any")))
+        if trip:
+            where, heading = "sidewalk", "along"
         ahead = _u(rng, cfg.camera.distance_m)
         x = x0 + direction * (ahead + speed * duration * float(rng.uniform(0, 1)))
         side = 1.0 if rng.random() < 0.5 else -1.0
@@ -348,17 +360,37 @@ def plan_c01(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> Ep
                 "along": float(rng.choice([0.0, 180.0]) + rng.normal(0, 5)),
                 "road": -side * 90.0 + float(rng.normal(0, 25)),
             }.get(heading, float(rng.uniform(0, 360)))
-        qpos = _trajectory(cfg, rng, clip, body, bool(rng.random() < cfg.actors.look_around_share))
+        if trip:
+            qpos, labels = _trip_and_fall(cfg, rng, clip, body)
+        else:
+            qpos = _trajectory(cfg, rng, clip, body, bool(rng.random() < cfg.actors.look_around_share))
+            labels = [action] * T
         qpos = place(_recentre(qpos), yaw, np.array([x, y, 0.0]))
         qpos[:, 2] += np.array([env.ground_height(float(px), float(py)) for px, py in qpos[:, :2]])
         clear.append((x, y, 1.0))
-        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, [action] * T, bseed, aseed))
+        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, labels, bseed, aseed))
     # Props along the street, clear of pedestrians and of the car's lane.
     props = dict(cfg.environment.props) or {"car": 6, "pole": 5, "bin": 2, "tree": 3, "hydrant": 1}
     lane = [(c.position[0], c.position[1], 2.5) for c in cams[::2]]
     length = max(cfg.environment.street_length_m, 2 * (abs(x0) + cfg.camera.distance_m[1] + speed * duration))
     env.props = sample_props(rng, env, props, length, clear + lane)
     return EpisodePlan(scene_id, env, actors, cams, [])
+
+
+def _trip_and_fall(
+    cfg: ScenarioConfig, rng: np.random.Generator, clip: Clip, body: BodyParams
+) -> tuple[np.ndarray, list[str]]:
+    """Walk (kinematic, retargeted), trip at a random frame, then fall under MuJoCo dynamics."""
+    from simgen.scene.physics import simulate_fall
+
+    T = cfg.frames_per_episode
+    frames = _clip_frames(cfg, clip, rng)
+    k = int(rng.integers(max(2, T // 4), max(3, T // 2) + 1)) if T >= 4 else max(2, T - 1)
+    k = min(k, T)
+    walk = retarget_frames(clip, body, frames[:k])
+    dt = cfg.frame_stride / cfg.fps
+    fall = simulate_fall(body, walk[-2:], dt, dt, T - k, rng) if T > k else np.zeros((0, walk.shape[1]))
+    return np.concatenate([walk, fall]), ["walk"] * k + ["trip_fall"] * (T - k)
 
 
 PLANNERS: dict[str, Callable[[ScenarioConfig, np.random.Generator, int], EpisodePlan]] = {

@@ -17,6 +17,8 @@ from scipy.spatial.transform import Rotation
 LAYOUTS = ("street", "plaza")
 PROP_KINDS = ("car", "pole", "bin", "tree", "hydrant")
 SIDEWALK_HEIGHT = 0.12
+SHADOW_CLIP = 0.75  # the sun's shadow map covers +-SHADOW_CLIP * stat.extent metres
+PARKED_CAR_OFFSET = 1.1  # parked cars' centre line, metres inside the kerb
 
 
 @dataclass(frozen=True)
@@ -79,7 +81,7 @@ def sample_environment(
     (x, y, radius) discs where no prop may stand (actor paths, the camera)."""
     if layout not in LAYOUTS:
         raise ValueError(f"unknown layout {layout!r}, expected one of {LAYOUTS}")
-    elev = np.radians(rng.uniform(20, 80))
+    elev = np.radians(rng.uniform(35, 80))  # a low sun makes long shadow-map acne on the props
     azim = rng.uniform(0, 2 * np.pi)
     sun_dir = (-np.cos(elev) * np.cos(azim), -np.cos(elev) * np.sin(azim), -np.sin(elev))
     warmth = rng.uniform(-0.08, 0.1)
@@ -128,7 +130,7 @@ def sample_props(
                     x, y = float(r * np.cos(a)), float(r * np.sin(a))
                     yaw = float(rng.uniform(0, 360))
                 elif kind == "car":  # parked along the kerb, facing along the street
-                    y, yaw = side * (half_road - 1.1), float(rng.choice([0.0, 180.0]) + rng.normal(0, 3))
+                    y, yaw = side * (half_road - PARKED_CAR_OFFSET), float(rng.choice([0.0, 180.0]) + rng.normal(0, 3))
                 else:  # on the sidewalk near the kerb
                     y, yaw = side * (half_road + rng.uniform(0.4, 1.0)), float(rng.uniform(0, 360))
                 radius = 2.6 if kind == "car" else 0.6
@@ -279,6 +281,7 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
     spec.stat.extent = 20.0
     spec.visual.map.znear = 0.005
     spec.visual.map.zfar = 20.0
+    spec.visual.map.shadowclip = SHADOW_CLIP
     for i, p in enumerate(env.props):
         _add_prop(wb, p, i, env.ground_height(p.x, p.y))
 
@@ -292,13 +295,12 @@ def _add_prop(wb, p: Prop, index: int, base_z: float = 0.0) -> None:
     s = p.scale
     rgba = (*p.rgb, 1.0)
     dark = (0.08, 0.08, 0.08, 1.0)
+    first = len(body.geoms) if hasattr(body, "geoms") else 0
     if p.kind == "car":
         length, width = 4.3 * s, 1.8
         _geom(body, T.mjGEOM_BOX, (length / 2, width / 2, 0.35), (0, 0, 0.65), rgba=rgba)
         _geom(body, T.mjGEOM_BOX, (length * 0.27, width / 2 - 0.07, 0.3), (-0.2 * s, 0, 1.28), rgba=rgba)
-        _geom(
-            body, T.mjGEOM_BOX, (length * 0.25, width / 2 - 0.05, 0.22), (-0.2 * s, 0, 1.27), rgba=(0.15, 0.2, 0.25, 1)
-        )
+        _geom(body, T.mjGEOM_BOX, (length * 0.28, width / 2 - 0.05, 0.2), (-0.2 * s, 0, 1.3), rgba=(0.15, 0.2, 0.25, 1))
         for wx in (-1, 1):
             for wy in (-1, 1):
                 _geom(
@@ -324,3 +326,8 @@ def _add_prop(wb, p: Prop, index: int, base_z: float = 0.0) -> None:
         _geom(body, T.mjGEOM_SPHERE, (0.13,), (0, 0, 0.72), rgba=(0.75, 0.1, 0.08, 1))
     else:
         raise ValueError(f"unknown prop kind {p.kind!r}")
+    if p.kind in ("car", "tree"):
+        # Big boxes and ellipsoids under a directional light show shadow-map acne in MuJoCo; they still receive
+        # the people's shadows, and the people (what the labels are about) keep theirs.
+        for g in body.geoms[first:]:
+            g.castshadow = False
