@@ -150,6 +150,10 @@ def from_dict(data: Mapping, schema: type[T], source: str = "<config>", prefix: 
         try:
             check()
         except ValueError as exc:
+            # validate() may name the field as "field: message"; report it at its dotted path
+            name, sep, rest = str(exc).partition(": ")
+            if sep and name in fields:
+                raise ConfigError(source, _join(prefix, name), rest) from None
             raise ConfigError(source, prefix, str(exc)) from None
     return obj
 
