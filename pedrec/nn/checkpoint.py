@@ -34,7 +34,7 @@ def _check_plain(value: Any, where: str) -> None:
     elif isinstance(value, (list, tuple)):
         for i, v in enumerate(value):
             _check_plain(v, f"{where}[{i}]")
-    elif not isinstance(value, _PLAIN):
+    elif not isinstance(value, _PLAIN) or type(value).__module__ == "numpy":  # np.float64 subclasses float
         raise TypeError(
             f"checkpoint {where}: {type(value).__name__} is not allowed (only tensors, state dicts and plain "
             "containers; convert numpy arrays with torch.from_numpy or .tolist())"

@@ -72,6 +72,8 @@ def test_save_rejects_values_weights_only_load_would_refuse(tmp_path, tiny_confi
     model = PedRecNet(tiny_config)
     with pytest.raises(TypeError, match=r"extra\['rng'\]\['numpy'\]: ndarray"):
         checkpoint.save(tmp_path / "ck.pt", model, tiny_config, {"rng": {"numpy": np.zeros(3)}})
+    with pytest.raises(TypeError, match=r"extra\['history'\]\[0\]: float64"):
+        checkpoint.save(tmp_path / "ck.pt", model, tiny_config, {"history": [np.float64(0.5)]})
     assert list(tmp_path.iterdir()) == []  # nothing written
     sched_opt = torch.optim.SGD(model.head_2d.parameters(), lr=0.1)
     sched = torch.optim.lr_scheduler.OneCycleLR(sched_opt, max_lr=0.1, total_steps=10)
