@@ -12,8 +12,12 @@ TINY = {"backbone": "resnet18", "input_height": 64, "input_width": 64, "deconv_c
 
 @pytest.fixture(autouse=True)
 def _seed_and_threads():
+    # One thread: on shared, busy cores two spinning OpenMP threads made the overfit test ~5x slower.
+    threads = torch.get_num_threads()
     torch.manual_seed(0)
-    torch.set_num_threads(2)
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
 
 
 @pytest.fixture

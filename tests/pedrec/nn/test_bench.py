@@ -15,7 +15,7 @@ from tests.conftest import REPO_ROOT
 def run_bench(monkeypatch, capsys):
     def run(script: str, *args: str) -> dict:
         path = REPO_ROOT / "bench" / script
-        monkeypatch.setattr(sys, "argv", [str(path), "--threads", "2", *args])
+        monkeypatch.setattr(sys, "argv", [str(path), "--threads", "1", *args])
         runpy.run_path(str(path), run_name="__main__")
         return json.loads(capsys.readouterr().out)
 

@@ -35,12 +35,12 @@ def test_tiny_batch_overfits():
     start = _task_sum(model, loss, images, batch)
     steps, end = 0, start
     while steps < 400:
-        for _ in range(50):
+        for _ in range(25):
             opt.zero_grad(set_to_none=True)
             total, _ = loss(model(images), batch)
             total.backward()
             opt.step()
-        steps += 50
+        steps += 25
         end = _task_sum(model, loss, images, batch)
         if end <= 0.1 * start:
             break
