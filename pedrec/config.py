@@ -96,20 +96,45 @@ def parse_override(text: str) -> tuple[list[str], Any]:
 
 
 def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
-    """Apply ``--set`` overrides to a raw config mapping (before typing)."""
+    """Apply ``--set`` overrides to a raw config mapping (before typing).
+
+    A numeric path part indexes a list: ``data.train.0.path=DIR`` sets the first training source's path.
+    """
     out = deep_merge({}, data)
     for text in overrides:
         path, value = parse_override(text)
         node = out
-        for i, part in enumerate(path[:-1]):
-            nxt = node.get(part)
-            if nxt is None:
-                nxt = node[part] = {}
-            elif not isinstance(nxt, dict):
-                raise ConfigError("--set", ".".join(path[: i + 1]), "is not a section, cannot set a key inside it")
+        for i, part in enumerate(path):
+            last = i == len(path) - 1
+            where = ".".join(path[: i + 1])
+            if isinstance(node, list):
+                if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
+                    raise ConfigError("--set", where, f"list index out of range (the list has {len(node)} items)")
+                if last:
+                    node[int(part)] = value
+                    break
+                node[int(part)] = nxt = _copy_container(node[int(part)])
+            elif isinstance(node, dict):
+                if last:
+                    node[part] = value
+                    break
+                nxt = node.get(part)
+                nxt = {} if nxt is None else _copy_container(nxt)
+                node[part] = nxt
+            else:
+                raise ConfigError("--set", ".".join(path[:i]), "is not a section, cannot set a key inside it")
+            if not isinstance(nxt, (dict, list)):
+                raise ConfigError("--set", where, "is not a section, cannot set a key inside it")
             node = nxt
-        node[path[-1]] = value
     return out
+
+
+def _copy_container(x: Any) -> Any:
+    if isinstance(x, dict):
+        return dict(x)
+    if isinstance(x, list):
+        return list(x)
+    return x
 
 
 def load_config(path: str | os.PathLike, schema: type[T], overrides: Sequence[str] = ()) -> T:

@@ -92,3 +92,14 @@ def test_from_dict_required_and_optional():
     with pytest.raises(ConfigError, match="path: required key is missing"):
         from_dict({}, Need, source="x.yaml")
     assert from_dict({"seed": None}, Top).seed is None
+
+
+def test_override_list_items():
+    data = {"train": [{"path": "a"}, {"path": "b"}], "n": 1}
+    out = apply_overrides(data, ["train.1.path=c", "train.-2.path=z"])
+    assert out["train"] == [{"path": "z"}, {"path": "c"}]
+    assert data["train"] == [{"path": "a"}, {"path": "b"}], "the input is not modified"
+    with pytest.raises(ConfigError, match=r"train.2: list index out of range \(the list has 2 items\)"):
+        apply_overrides(data, ["train.2.path=x"])
+    with pytest.raises(ConfigError, match="n: is not a section"):
+        apply_overrides(data, ["n.x=1"])
