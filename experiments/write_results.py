@@ -1,0 +1,162 @@
+"""Write docs/results.md and docs/results.json from a finished sim-to-sim run (experiments/sim_to_sim.sh).
+
+Reads the validation metrics (RUN/eval_c01/metrics.json), the sim-to-real check (sim2real.json, when run), the
+datasets' manifests and the training protocol, and lays our numbers beside the paper's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+
+#: The paper's SIM-trained numbers on SIM-C01 (../shared/reference/pedrec-reference.md).
+PAPER = {
+    "body_phi_acc22_5": 0.787,
+    "body_phi_acc45": 0.965,
+    "body_phi_mae": 16.0,
+    "head_phi_acc22_5": 0.763,
+    "head_phi_acc45": 0.948,
+    "head_phi_mae": 17.4,
+    "mpjpe_mm": 91.8,  # the released model on SIM-C01, 26 joints
+}
+KEYS = ["mpjpe_mm", "pmpjpe_mm", "body_phi_acc22_5", "body_phi_acc45", "body_phi_mae", "head_phi_acc22_5",
+        "head_phi_acc45", "head_phi_mae", "body_theta_mae", "head_theta_mae", "pck_0_2", "visibility_acc", "coco_ap"]
+
+
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{100 * v:.1f}"
+
+
+def _num(v: float | None, fmt: str = "{:.1f}") -> str:
+    return "-" if v is None else fmt.format(v)
+
+
+def _manifest(path: Path) -> dict:
+    m = json.loads((path / "manifest.json").read_text())
+    return {"frames": m["totals"]["frames"], "person_frames": m["totals"]["records"], "seed": m["seeds"]["seed"],
+            "scenario": m.get("scenario"), "gl_renderer": m["render"].get("renderer")}
+
+
+def _table(rows: list[dict], key: str) -> list[str]:
+    lines = [f"| {key} | n | body phi Acc(22.5) % | body phi Acc(45) % | body phi MAE | head phi Acc(22.5) % | "
+             "head phi MAE | MPJPE mm | PCK@0.2 % |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r[key]} | {r['n']} | {_pct(r.get('body_phi_acc22_5'))} | {_pct(r.get('body_phi_acc45'))} | "
+                     f"{_num(r.get('body_phi_mae'))} | {_pct(r.get('head_phi_acc22_5'))} | "
+                     f"{_num(r.get('head_phi_mae'))} | {_num(r.get('mpjpe_mm'))} | {_pct(r.get('pck_0_2'))} |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--run", required=True, type=Path)
+    ap.add_argument("--data", required=True, type=Path)
+    ap.add_argument("--render-seconds", type=float, default=0.0)
+    ap.add_argument("--train-seconds", type=float, default=0.0)
+    ap.add_argument("--out", type=Path, default=Path("docs"))
+    args = ap.parse_args(argv)
+
+    metrics = json.loads((args.run / "eval_c01" / "metrics.json").read_text())
+    s2r_path = args.run / "eval_c01" / "sim2real.json"
+    s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
+    data = {name: _manifest(args.data / name) for name in ("rom", "circle", "c01_val") if (args.data / name).is_dir()}
+    results = {k: metrics.get(k) for k in KEYS}
+    results.update({
+        "real_2d_ap": s2r.get("real_2d_ap"),
+        "real_pck02": s2r.get("real_pck02"),
+        "validation_n": metrics.get("n"),
+        "flip_test": metrics.get("flip_test"),
+        "datasets": data,
+        "render_seconds": args.render_seconds,
+        "train_seconds": args.train_seconds,
+        "train_budget": "2 CPU cores (x86_64, shared), no GPU",
+        "paper": PAPER,
+        "tables": metrics.get("tables", {}),
+    })
+    args.out.mkdir(parents=True, exist_ok=True)
+    tmp = args.out / f"results.json.tmp{os.getpid()}"
+    tmp.write_text(json.dumps(results, indent=2) + "\n")
+    os.replace(tmp, args.out / "results.json")
+
+    r = results
+    lines = [
+        "# Results: sim-to-sim and sim-to-real",
+        "",
+        "Produced by `bash experiments/sim_to_sim.sh` (renders, trains, evaluates and writes this page and",
+        "`docs/results.json`). Training data: SIM-ROM and SIM-Circle renders; validation: a SIM-C01-style street set",
+        "rendered with other seeds, other body and appearance seed ranges and other motion clips.",
+        "",
+        "## Data",
+        "",
+        "| set | scenario | seed | frames | person-frames |",
+        "|---|---|---|---|---|",
+    ]
+    for name, d in data.items():
+        lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['frames']} | {d['person_frames']} |")
+    lines += [
+        "",
+        f"Rendering took {args.render_seconds / 60:.1f} min and training {args.train_seconds / 60:.1f} min on "
+        f"{r['train_budget']}; renderer: {next(iter(data.values()))['gl_renderer'] if data else '-'}.",
+        "Model: PedRecNet with a ResNet-18 backbone, 128x96 input, bins cross-entropy orientation loss, bf16 "
+        f"(configs/sim_to_sim_cpu.yaml); flip test: {'on' if r['flip_test'] else 'off'}.",
+        "",
+        "## SIM-C01-style validation, beside the paper",
+        "",
+        "| | body phi Acc(22.5) % | body phi Acc(45) % | body phi MAE | head phi Acc(22.5) % | head phi Acc(45) % | "
+        "head phi MAE | MPJPE mm (26 joints) |",
+        "|---|---|---|---|---|---|---|---|",
+        f"| paper (SIM-trained, SIM-C01 val; MPJPE: released model) | {_pct(PAPER['body_phi_acc22_5'])} | "
+        f"{_pct(PAPER['body_phi_acc45'])} | {PAPER['body_phi_mae']} | {_pct(PAPER['head_phi_acc22_5'])} | "
+        f"{_pct(PAPER['head_phi_acc45'])} | {PAPER['head_phi_mae']} | {PAPER['mpjpe_mm']} |",
+        f"| ours (n = {r['validation_n']}) | {_pct(r['body_phi_acc22_5'])} | {_pct(r['body_phi_acc45'])} | "
+        f"{_num(r['body_phi_mae'])} | {_pct(r['head_phi_acc22_5'])} | {_pct(r['head_phi_acc45'])} | "
+        f"{_num(r['head_phi_mae'])} | {_num(r['mpjpe_mm'])} |",
+        "",
+        f"P-MPJPE {_num(r['pmpjpe_mm'])} mm; body theta MAE {_num(r['body_theta_mae'])} deg, head theta MAE "
+        f"{_num(r['head_theta_mae'])} deg; PCK@0.2 {_pct(r['pck_0_2'])} %; visibility accuracy "
+        f"{_pct(r['visibility_acc'])} %.",
+        "",
+        "### Per distance band",
+        "",
+        *_table(r["tables"].get("distance", []), "distance"),
+        "",
+        "### Per action",
+        "",
+        *_table(r["tables"].get("action", []), "action"),
+        "",
+        "## Sim-to-real (2D pose on real photographs)",
+        "",
+        "The model trained on simulation only, on the real persons with COCO-17 keypoints in ../shared/data "
+        "(coco_sample + real_persons):",
+        "",
+        "| | OKS AP | PCK@0.2 % |",
+        "|---|---|---|",
+        f"| sim only | {_num(r['real_2d_ap'], '{:.3f}')} | {_pct(r['real_pck02'])} |",
+        "",
+        "A model that also mixes in real 2D data needs COCO train2017 (not on this machine: the only real 2D "
+        "labels here are the evaluation persons themselves, which must not be trained on). With COCO on disk, add "
+        "`{kind: coco, path: ..., images: ...}` to `data.train` in configs/sim_to_sim_cpu.yaml and rerun.",
+        "",
+        "Predicted body (long) and head (short) orientation arrows on all 104 real persons, for a person to judge: "
+        f"`{args.run}/eval_c01/real_persons_orientation.png`.",
+    ]
+    sheet = args.run / "eval_c01" / "real_persons_orientation.png"
+    if sheet.is_file():  # a small copy for the docs; the full-size sheet stays in the run folder
+        import cv2
+
+        img = cv2.imread(str(sheet))
+        scale = min(1.0, 1600 / img.shape[1])
+        small = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+        (args.out / "images").mkdir(exist_ok=True)
+        cv2.imwrite(str(args.out / "images" / "real_persons_orientation.jpg"), small, [cv2.IMWRITE_JPEG_QUALITY, 85])
+        lines.append("")
+        lines.append("![orientation arrows on real persons](images/real_persons_orientation.jpg)")
+    (args.out / "results.md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {args.out / 'results.md'} and {args.out / 'results.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
