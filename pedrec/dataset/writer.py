@@ -24,6 +24,7 @@ from typing import Any
 import h5py
 import numpy as np
 
+from pedrec.atomic import atomic_path, atomic_write_json
 from pedrec.dataset.fields import FIELD_BY_NAME, FRAME_FIELDS, PERSON_FIELDS, SCHEMA_VERSION, FieldSpec
 
 SHARD_DIR = "shards"
@@ -44,31 +45,6 @@ def sha256_file(path: str | os.PathLike, chunk: int = 1 << 20) -> str:
         while block := f.read(chunk):
             h.update(block)
     return h.hexdigest()
-
-
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    """Write a text file under a temporary name, then rename it into place."""
-    path = Path(path)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
-def atomic_write_json(path: str | os.PathLike, obj: Any) -> None:
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=False, default=_json_default) + "\n")
-
-
-def _json_default(o: Any) -> Any:
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
 def _check(spec: FieldSpec, value: Any, what: str) -> np.ndarray | bytes:
@@ -154,20 +130,13 @@ class ShardWriter:
         """Write the shard (temporary name, then rename) and its sidecar; returns the shard info."""
         if self._closed:
             raise RuntimeError(f"{self.name} already closed")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = self.path.with_name(self.path.name + f".tmp{os.getpid()}")
-        try:
-            with h5py.File(tmp, "w", track_order=True) as f:
-                for name, rows in list(self._frames.items()) + list(self._persons.items()):
-                    spec = FIELD_BY_NAME[name]
-                    if not rows and not spec.required:
-                        continue
-                    self._write_dataset(f, spec, rows)
-                f.attrs["schema_version"] = SCHEMA_VERSION
-            os.replace(tmp, self.path)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
+        with atomic_path(self.path, suffix=".tmp.h5") as tmp, h5py.File(tmp, "w", track_order=True) as f:
+            for name, rows in list(self._frames.items()) + list(self._persons.items()):
+                spec = FIELD_BY_NAME[name]
+                if not rows and not spec.required:
+                    continue
+                self._write_dataset(f, spec, rows)
+            f.attrs["schema_version"] = SCHEMA_VERSION
         info = ShardInfo(self.name, self.num_frames, self.num_records, sha256_file(self.path))
         atomic_write_json(self.path.with_suffix(".json"), asdict(info))
         self._closed = True

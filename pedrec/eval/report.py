@@ -5,12 +5,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from pedrec.atomic import atomic_path, atomic_write
 from pedrec.eval.metrics import ORIENTATION_THRESHOLDS, threshold_key
 from pedrec.eval.tables import format_value, markdown_table
 
@@ -32,29 +32,9 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-def _umask_mode() -> int:
-    """The mode a plain new file gets (mkstemp creates 0600 files)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
 def write_atomic(path: str | os.PathLike, data: bytes | str) -> Path:
-    """Write bytes or text to `path` through a temporary file in the same folder and os.replace."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    payload = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(payload)
-        os.chmod(tmp, _umask_mode())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    """Write bytes or text to `path` atomically (pedrec.atomic)."""
+    return atomic_write(path, data)
 
 
 def write_json(path: str | os.PathLike, data: Any) -> Path:
@@ -73,19 +53,9 @@ def save_predictions(path: str | os.PathLike, result: Any) -> Path:
         arrays["pred_body_phi_allocentric"], arrays["pred_head_phi_allocentric"] = result.allocentric
     for name in g.__dataclass_fields__:
         arrays[f"gt_{name}"] = np.asarray(getattr(g, name))
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp.npz", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path, suffix=".tmp.npz") as tmp:
         np.savez_compressed(tmp, **arrays)
-        os.chmod(tmp, _umask_mode())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return Path(path)
 
 
 def _table(rows: list[dict[str, Any]], floatfmt: str) -> str:

@@ -7,14 +7,13 @@ scheduler and RNG states).
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import torch
 from torch import nn
 
+from pedrec.atomic import atomic_open
 from pedrec.nn.config import ModelConfig
 
 FORMAT = "pedrec-checkpoint"
@@ -42,7 +41,7 @@ def _check_plain(value: Any, where: str) -> None:
 
 
 def save(path: str | Path, model: nn.Module, model_config: ModelConfig, extra: dict[str, Any] | None = None) -> Path:
-    """Write the checkpoint to ``path`` via a temporary file in the same folder and os.replace."""
+    """Write the checkpoint to ``path`` atomically (pedrec.atomic)."""
     path = Path(path)
     extra = dict(extra or {})
     _check_plain(extra, "extra")
@@ -54,17 +53,8 @@ def save(path: str | Path, model: nn.Module, model_config: ModelConfig, extra: d
         "model_state": {k: v.detach().cpu() for k, v in model.state_dict().items()},
         "extra": extra,
     }
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            torch.save(payload, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_open(path, "wb") as f:
+        torch.save(payload, f)
     return path
 
 

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import tempfile
 from pathlib import Path
+
+from pedrec.atomic import atomic_write_json
 
 
 def add_clip_arguments(p: argparse.ArgumentParser) -> None:
@@ -50,19 +49,7 @@ def solve_clip(args: argparse.Namespace) -> object:
 
 
 def write_json_atomic(obj: object, path: str | Path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(obj, f, indent=2, sort_keys=True)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return atomic_write_json(path, obj, sort_keys=True)
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -17,8 +17,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from pedrec.atomic import atomic_write as atomic_write_text
 from pedrec.dataset.reader import DatasetReader
-from pedrec.dataset.writer import atomic_write_text
 from pedrec.geometry import phi_to_mebow
 from pedrec.skeleton import COCO17_NAMES, COCO17_TO_PEDREC, JOINT_INDEX, JOINT_NAMES, LIMBS
 from simgen.export.common import atomic_write_bytes, frame_locations, image_extension, open_dataset

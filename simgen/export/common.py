@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pedrec.atomic import atomic_write
 from pedrec.dataset.reader import DatasetReader
 
 
@@ -35,13 +36,5 @@ def image_extension(data: bytes) -> str:
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
     """Write `data` under a temporary name beside `path`, then rename it into place."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    try:
-        with open(tmp, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    atomic_write(path, data)
+

@@ -9,15 +9,14 @@ size unless given (see `simgen.mocap.clip.detect_unit`). Malformed input raises 
 from __future__ import annotations
 
 import io
-import os
 import re
-import tempfile
 import warnings
 from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from pedrec.atomic import atomic_write
 from simgen.mocap import quaternion as quat
 from simgen.mocap.clip import UNIT_SCALES, Clip, detect_unit
 from simgen.mocap.errors import MocapParseError
@@ -367,15 +366,5 @@ def write_bvh(
     """Write a clip as a Y-up BVH file atomically (temporary name, then os.replace); returns the path."""
     path = Path(path)
     text = bvh_text(clip, unit=unit, order=order, decimals=decimals)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write(path, text)
     return path

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from pedrec.atomic import atomic_write
 from simgen.humanoid.body import BodyParams
 from simgen.retarget.trajectory import Trajectory
 
@@ -98,14 +97,5 @@ def write_png(image: np.ndarray, path: str | Path) -> Path:
     ok, buf = cv2.imencode(".png", image)
     if not ok:
         raise RuntimeError(f"could not encode PNG for {path}")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(buf.tobytes())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write(path, buf.tobytes())
     return path

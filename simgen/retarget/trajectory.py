@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from pedrec.atomic import atomic_open
 from simgen.humanoid.joints import ACTOR_NQ
 
 FORMAT = "simgen.trajectory/1"
@@ -64,16 +63,8 @@ class Trajectory:
             arrays["frames"] = self.frames
         if self.landmarks is not None:
             arrays["landmarks"] = self.landmarks
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-        try:
-            with os.fdopen(fd, "wb") as f:
-                np.savez(f, **arrays)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        with atomic_open(path, "wb") as f:
+            np.savez(f, **arrays)
         return path
 
     @classmethod

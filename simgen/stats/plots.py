@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pedrec.atomic import atomic_path, atomic_write
 from pedrec.skeleton import LIMB_COLORS, LIMBS
 from simgen.stats.labels import DatasetLabels
 
@@ -30,14 +31,11 @@ def save_figure(fig, path: str | os.PathLike) -> Path:
     """Save a figure as PNG atomically (temporary name, then rename) and close it."""
     plt = _plt()
     path = Path(path)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
     try:
-        fig.savefig(tmp, format="png", dpi=DPI)
-        os.replace(tmp, path)
+        with atomic_path(path, suffix=".tmp.png") as tmp:
+            fig.savefig(tmp, format="png", dpi=DPI)
     finally:
         plt.close(fig)
-        if tmp.exists():
-            tmp.unlink()
     return path
 
 
@@ -48,11 +46,7 @@ def write_png(rgb: np.ndarray, path: str | os.PathLike) -> Path:
     ok, buf = cv2.imencode(".png", cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2BGR))
     if not ok:
         raise ValueError(f"could not encode {path} as PNG")
-    path = Path(path)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    tmp.write_bytes(buf.tobytes())
-    os.replace(tmp, path)
-    return path
+    return atomic_write(path, buf.tobytes())
 
 
 def _empty(ax, text: str = "no labels") -> None:

@@ -15,6 +15,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from pedrec.atomic import atomic_write
 from simgen.stats import plots
 from simgen.stats.compute import SCALARS, compare, dataset_stats
 from simgen.stats.labels import DatasetLabels, OpenOptions, open_dataset
@@ -58,9 +59,7 @@ def _unique_names(datasets: list[DatasetLabels]) -> None:
 
 
 def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+    atomic_write(path, text)
 
 
 def _num(value: float | int | None, digits: int = 0) -> str:

@@ -1,0 +1,81 @@
+"""Atomic file output: write under a temporary name in the target folder, then rename into place.
+
+A reader (or a resumed run) therefore sees either the complete old file or the complete new one, never a
+partial file, and a failed or killed write leaves nothing behind but, at worst, a `*.tmp` file.
+Torch- and mujoco-free; every writer of the toolkit uses these.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import IO, Any
+
+
+def _default_mode() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+@contextmanager
+def atomic_path(path: str | os.PathLike, suffix: str = ".tmp") -> Iterator[Path]:
+    """Yield a temporary path beside `path`; on success it replaces `path`, on an exception it is removed.
+
+    For libraries that write to a path themselves (h5py, numpy.savez, cv2.imwrite: give a matching `suffix`).
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.chmod(tmp, _default_mode())  # mkstemp makes 0600 files; give the file the usual permissions
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+@contextmanager
+def atomic_open(path: str | os.PathLike, mode: str = "wb", encoding: str | None = None) -> Iterator[IO]:
+    """Open a temporary file for writing that replaces `path` (flushed and fsynced) when the block ends."""
+    if "w" not in mode:
+        raise ValueError(f"atomic_open is for writing, got mode {mode!r}")
+    if "b" not in mode and encoding is None:
+        encoding = "utf-8"
+    with atomic_path(path) as tmp, open(tmp, mode, encoding=encoding) as f:
+        yield f
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def atomic_write(path: str | os.PathLike, data: bytes | str) -> Path:
+    """Write bytes or text (UTF-8) to `path` atomically; returns the path."""
+    with atomic_open(path, "wb") as f:
+        f.write(data.encode("utf-8") if isinstance(data, str) else data)
+    return Path(path)
+
+
+def json_default(o: Any) -> Any:
+    """JSON for numpy scalars and arrays and paths (for json.dumps(default=...))."""
+    import numpy as np
+
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def atomic_write_json(path: str | os.PathLike, obj: Any, **dumps_kwargs: Any) -> Path:
+    """Write `obj` as indented JSON (numpy values converted) atomically; returns the path."""
+    dumps_kwargs.setdefault("indent", 2)
+    dumps_kwargs.setdefault("default", json_default)
+    return atomic_write(path, json.dumps(obj, **dumps_kwargs) + "\n")
