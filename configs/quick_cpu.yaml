@@ -8,16 +8,17 @@ out: runs/quick_cpu
 device: cpu
 precision: bf16           # 2.2x faster than fp32 on these CPUs (AMX), with channels_last
 channels_last: true
-threads: 2
+threads: 1                # + 1 loader worker = the 2 cores; more threads oversubscribe (docs/training.md)
 data:
   train:
     - {kind: pedrec, name: circle, path: ../out/circle-seed0}
   val:
     - {kind: pedrec, name: circle_val, path: ../out/circle-seed1, max_samples: 512}
-  epoch_size: 4096
+  epoch_size: 2048
   batch_size: 32
   val_batch_size: 64
   workers: 1
+  cache_crops: 50000       # pre-cropped person regions kept by the worker (~90 kB each)
   prefetch_factor: 8
 model:
   backbone: resnet18
@@ -30,4 +31,4 @@ log_every: 20
 stage_defaults: {}
 stages:
   - {name: quick, tasks: [joints_2d, joints_3d, visibility, orientation], cycles: 1, frozen_epochs: 0,
-     unfrozen_epochs: 7, backbone_lr: 0.002, unfrozen_lr: 0.002}
+     unfrozen_epochs: 8, backbone_lr: 0.002, unfrozen_lr: 0.002}

@@ -66,6 +66,8 @@ class DataConfig:
     val_max_samples: int = field(default=0, metadata={"min": 0})  # per validation source; 0 = all
     workers: int = field(default=2, metadata={"min": 0})
     prefetch_factor: int = field(default=4, metadata={"min": 1})
+    cache_crops: int = field(default=0, metadata={"min": 0})  # pre-cropped person regions kept per worker
+    start_method: Literal["fork", "forkserver", "spawn"] = "forkserver"  # how loader workers start
     drop_last: bool = True
 
 

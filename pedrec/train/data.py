@@ -24,6 +24,7 @@ from pedrec.dataset.sample import Sample
 from pedrec.geometry import camera_to_allocentric_phi
 from pedrec.train.config import AugmentSettings, DataConfig, DatasetConfig
 from pedrec.transforms.augment import NO_AUGMENTATION, AugmentConfig, augment_sample, encode_sample
+from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, transform_points, warp_image
 
 #: Batch keys carrying the label flags of each task (cleared when the task is off in a stage).
 TASK_FLAGS: dict[str, tuple[str, ...]] = {
@@ -171,8 +172,37 @@ class _Common:
     orientation_frame: str
 
 
+def precrop(sample: Sample, output_size: tuple[int, int], margin: float, min_scale: float) -> tuple[Sample, np.ndarray]:
+    """Cut the region around the person that any augmented crop can reach -> (sample in its pixels, region image).
+
+    The region is `margin` x the unaugmented crop box, resampled so that a crop zoomed in to `min_scale` still
+    has at least one source pixel per output pixel (never upsampled beyond the source resolution).
+    """
+    out_h, out_w = output_size
+    center, size = box_to_center_size(sample.bbox, out_w / out_h, BOX_PADDING)
+    region = size * margin
+    k = min(1.0, (out_w / min_scale * margin) / region[0])
+    res = (max(int(np.ceil(region[1] * k)), 1), max(int(np.ceil(region[0] * k)), 1))  # (h, w)
+    origin = center - region / 2.0
+    affine = np.array([[k, 0.0, -k * origin[0]], [0.0, k, -k * origin[1]]])
+    image = warp_image(sample.load_image(), affine, res)
+    bbox = np.asarray(sample.bbox, np.float64)
+    moved = dataclasses.replace(
+        sample,
+        bbox=np.array([k * (bbox[0] - origin[0]), k * (bbox[1] - origin[1]), k * bbox[2], k * bbox[3]], np.float32),
+        joints_2d=transform_points(sample.joints_2d, affine),
+        image_loader=None,
+    )
+    return moved, image
+
+
 class TrainDataset(Dataset):
-    """Indexed by :class:`MixSampler` tuples; crops and augments in the DataLoader workers."""
+    """Indexed by :class:`MixSampler` tuples; crops and augments in the DataLoader workers.
+
+    With ``cache_crops`` > 0 each worker keeps up to that many samples with their pre-cropped person region
+    (:func:`precrop`), so that a cached sample costs one small affine warp instead of an HDF5 read and a full
+    image decode. The region is resampled once more than without the cache, which blurs slightly.
+    """
 
     def __init__(
         self,
@@ -181,23 +211,50 @@ class TrainDataset(Dataset):
         augment: AugmentSettings,
         seed: int,
         orientation_frame: str = "camera",
+        cache_crops: int = 0,
     ) -> None:
         self.c = _Common(sources, output_size, orientation_frame)
         self.augment = augment
         self.aug_config = AugmentConfig(augment.scale, augment.rotation_deg, augment.rotation_prob, augment.flip_prob)
         self.seed = int(seed)
+        self.cache_crops = int(cache_crops)
+        rot = augment.rotation_prob > 0 and augment.rotation_deg > 0
+        self.margin = (1.0 + augment.scale) * (1.45 if rot else 1.05)
+        self.min_scale = max(1.0 - augment.scale, 0.1)
+        self._crops: dict[tuple[int, int], tuple[Sample, np.ndarray | None, np.ndarray]] = {}
 
     def __len__(self) -> int:
         return sum(len(s) for s in self.c.sources)
 
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_crops"] = {}
+        return state
+
+    def _sample(self, source: int, index: int) -> tuple[Sample, np.ndarray | None, np.ndarray | None]:
+        """-> (sample, hip, image or None). With caching on, every sample goes through :func:`precrop`, cached or
+        not, so the output does not depend on what a worker has cached (exact resume, any worker count)."""
+        if not self.cache_crops:
+            sample, hip = to_frame(self.c.sources[source][index], self.c.orientation_frame)
+            return sample, hip, None
+        key = (source, index)
+        if key in self._crops:
+            sample, hip, image = self._crops[key]
+            return sample, hip, image
+        sample, hip = to_frame(self.c.sources[source][index], self.c.orientation_frame)
+        moved, image = precrop(sample, self.c.output_size, self.margin, self.min_scale)
+        if len(self._crops) < self.cache_crops:
+            self._crops[key] = (moved, hip, image)
+        return moved, hip, image
+
     def __getitem__(self, key: tuple[int, int, int, int]) -> dict[str, torch.Tensor]:
         epoch, slot, source, index = key
-        sample, hip = to_frame(self.c.sources[source][index], self.c.orientation_frame)
+        sample, hip, image = self._sample(source, index)
         if self.augment.enabled:
             rng = np.random.default_rng([self.seed, epoch, slot])
-            item = augment_sample(sample, rng, self.aug_config, self.c.output_size)
+            item = augment_sample(sample, rng, self.aug_config, self.c.output_size, image)
         else:
-            item = encode_sample(sample, NO_AUGMENTATION, self.c.output_size)
+            item = encode_sample(sample, NO_AUGMENTATION, self.c.output_size, image)
         return _tensors(item, hip, source)
 
 
@@ -252,11 +309,17 @@ def make_loader(
     prefetch_factor: int = 4,
     pin_memory: bool = False,
     seed: int = 0,
+    start_method: str = "forkserver",
 ) -> DataLoader:
-    """A DataLoader with persistent workers (when workers > 0); it never draws from the global torch RNG."""
+    """A DataLoader with persistent workers (when workers > 0); it never draws from the global torch RNG.
+
+    Workers start with `start_method`; the default "forkserver" gives them a clean process: a worker forked
+    from a parent that had already used OpenCV's thread pool can hang in cv2.warpAffine.
+    """
     kwargs: dict = {}
     if workers > 0:
-        kwargs = {"persistent_workers": True, "prefetch_factor": prefetch_factor, "worker_init_fn": worker_init}
+        kwargs = {"persistent_workers": True, "prefetch_factor": prefetch_factor, "worker_init_fn": worker_init,
+                  "multiprocessing_context": start_method}
     return DataLoader(
         dataset,
         batch_size=batch_size,
@@ -305,9 +368,9 @@ def build_train_data(
             f"data.epoch_size: {epoch_size} samples over {world} rank(s) is less than one batch of {data.batch_size}"
         )
     sampler = MixSampler(sizes, epoch_size, seed, rank, world)
-    ds = TrainDataset(sources, output_size, augment, seed, orientation_frame)
+    ds = TrainDataset(sources, output_size, augment, seed, orientation_frame, data.cache_crops)
     loader = make_loader(ds, data.batch_size, data.workers, sampler, data.drop_last, data.prefetch_factor,
-                         pin_memory, seed)
+                         pin_memory, seed, data.start_method)
     return TrainData([d.label for d in data.train], sizes, [d.weight for d in data.train], sampler, loader)
 
 
@@ -319,5 +382,6 @@ def build_val_loader(
     sources = [open_source(d) for d in data.val]
     ds = EvalDataset(sources, output_size, orientation_frame, data.val_max_samples)
     sizes = [min(len(s), data.val_max_samples or len(s)) for s in sources]
-    loader = make_loader(ds, data.val_batch_size, min(data.workers, 2), None, False, data.prefetch_factor, pin_memory)
+    loader = make_loader(ds, data.val_batch_size, min(data.workers, 2), None, False, data.prefetch_factor, pin_memory,
+                         0, data.start_method)
     return [d.label for d in data.val], sizes, loader

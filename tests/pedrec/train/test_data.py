@@ -50,7 +50,7 @@ def test_ranks_split_the_same_plan():
 
 
 def _batches(loader, sampler, epoch):
-    sampler.set_epoch(epoch, [1.0, 1.0])
+    sampler.set_epoch(epoch, [1.0] * len(sampler.sizes))
     return [b for b in loader]
 
 
@@ -110,3 +110,36 @@ def test_mask_tasks_clears_only_disabled_flags():
     assert out["joints_2d_valid"].all() and out["has_head_phi"].all()
     assert not out["joints_3d_valid"].any() and not out["visibility_supported"].any()
     assert batch["joints_3d_valid"].all()  # input untouched
+
+
+def test_precrop_cache_matches_full_image_crops(tiny_dataset):
+    from pedrec.train.data import precrop
+    from pedrec.transforms.augment import AugmentParams, encode_sample
+
+    reader = DatasetReader(tiny_dataset)
+    params = AugmentParams(scale=0.8, rotation_deg=0.0, flip=True)
+    for i in (0, 5):
+        s = reader.sample(i)
+        moved, image = precrop(s, (64, 32), margin=1.6, min_scale=0.75)
+        a = encode_sample(s, params, (64, 32))
+        b = encode_sample(moved, params, (64, 32), image=image)
+        for k in ("joints_3d", "body_orientation", "head_orientation"):
+            np.testing.assert_allclose(a[k], b[k], atol=1e-5, err_msg=k)
+        both = a["joints_2d_valid"] & b["joints_2d_valid"]
+        assert (a["joints_2d_valid"] != b["joints_2d_valid"]).sum() <= 1  # a joint exactly on the crop border
+        assert both.sum() >= 10
+        np.testing.assert_allclose(a["joints_2d"][both], b["joints_2d"][both], atol=1e-4)
+        assert np.abs(a["image"] - b["image"]).mean() < 0.1  # resampled once more: close, not identical
+
+
+def test_cached_loader_is_deterministic_and_cache_independent(tiny_dataset):
+    cfg = DataConfig(train=[DatasetConfig(path=str(tiny_dataset), name="a")], epoch_size=8, batch_size=4,
+                     workers=0, cache_crops=3)  # smaller than the dataset: some samples cached, some not
+    d = build_train_data(cfg, (64, 32), AugmentSettings(), seed=2, orientation_frame="camera")
+    first = _batches(d.loader, d.sampler, 0)
+    assert len(d.loader.dataset._crops) == 3
+    again = _batches(d.loader, d.sampler, 0)  # now partly from the cache
+    fresh = build_train_data(cfg, (64, 32), AugmentSettings(), seed=2, orientation_frame="camera")
+    third = _batches(fresh.loader, fresh.sampler, 0)
+    for x, y, z in zip(first, again, third, strict=True):
+        assert torch.equal(x["image"], y["image"]) and torch.equal(x["image"], z["image"])
