@@ -31,7 +31,7 @@ def main() -> int:
     p.add_argument("--deconv-channels", type=int, default=64, help="as configs/quick_cpu.yaml")
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--workers", type=int, default=1)
-    p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
+    p.add_argument("--threads", type=int, default=1, help="torch threads (0: torch's default); 1 + 1 worker = 2 cores")
     p.add_argument("--precision", default="bf16", choices=["fp32", "bf16", "amp"])
     p.add_argument("--no-channels-last", action="store_true")
     p.add_argument("--steps", type=int, default=6, help="timed steps per measurement")
