@@ -80,10 +80,18 @@ def load_clip(path: str, fps: float) -> Clip:
 
 
 def retarget_frames(clip: Clip, body: BodyParams, frames: np.ndarray) -> np.ndarray:
-    """qpos (T, ACTOR_NQ) of `body` following `clip` at the given clip frame indices (clip world, z up)."""
+    """qpos (T, ACTOR_NQ) of `body` following `clip` at the given clip frame indices (clip world, z up).
+
+    Frames may repeat (a clip shorter than the episode holds its last pose): each distinct frame is solved once,
+    in increasing order, as the IK warm start needs.
+    """
     from simgen.retarget import retarget_clip
 
-    return retarget_clip(clip.to_z_up() if clip.up_axis != "z" else clip, body, rig="auto", frames=frames).qpos
+    frames = np.asarray(frames, dtype=np.int64)
+    distinct = np.unique(frames)
+    z_up = clip.to_z_up() if clip.up_axis != "z" else clip
+    qpos = retarget_clip(z_up, body, rig="auto", frames=distinct).qpos
+    return qpos[np.searchsorted(distinct, frames)]
 
 
 def add_head_motion(

@@ -96,3 +96,14 @@ def test_c01_plans_label_actions_and_fall():
     # the camera drives along the street (x) at car height
     xs = [c.position[0] for c in plan.cameras]
     assert abs(xs[-1] - xs[0]) > 0.5 and all(1.0 <= c.position[2] <= 1.7 for c in plan.cameras)
+
+
+def test_retarget_frames_accepts_repeated_frames_of_short_clips():
+    body = sample_body(1)
+    clip = MOTIONS["wave"](seed=0, duration=1.0, fps=30.0)
+    n = clip.num_frames
+    frames = np.minimum(np.arange(0, 3 * n, n // 2), n - 1)  # runs past the end: the last frame repeats
+    q = retarget_frames(clip, body, frames)
+    assert q.shape == (len(frames), 47)
+    last = np.flatnonzero(frames == n - 1)
+    assert len(last) > 1 and all(np.array_equal(q[last[0]], q[i]) for i in last)
