@@ -158,3 +158,29 @@ def test_bad_input_is_named(tmp_path, capsys):
     run_render(load_scenario("circle", TINY + ["shards=1"]), 1, out, quiet=True)
     with pytest.raises(ValueError, match="different render job"):
         run_render(load_scenario("circle", TINY + ["shards=1"]), 2, out, quiet=True)
+
+
+def test_optional_depth_and_segmentation_maps(tmp_path):
+    import h5py
+
+    from pedrec.dataset.imageio import decode_map
+
+    out = tmp_path / "maps"
+    cfg = load_scenario("circle", TINY + ["shards=1", "render.store_depth=true", "render.store_segmentation=true"])
+    run_render(cfg, 3, out, quiet=True)
+    validate_dataset(out)
+    r = DatasetReader(out)
+    with h5py.File(out / "shards" / "000000.h5") as f:
+        seg = decode_map(f["frames/segmentation"][0])
+        depth = decode_map(f["frames/depth"][0])
+    assert seg.shape == depth.shape == (120, 160) and depth.dtype == np.uint16
+    frames = r.read_field("persons/frame")
+    for i in np.flatnonzero(frames == 0):
+        rec = r.record(int(i))
+        x, y, w, h = rec["persons/bbox"].astype(int)
+        mask = seg == int(rec["persons/track_id"]) + 1
+        rows, cols = np.nonzero(mask)
+        assert (cols.min(), rows.min(), cols.max() + 1 - cols.min(), rows.max() + 1 - rows.min()) == (x, y, w, h)
+        # the person's pixels are about as far as the person's hip (mm along the camera axis)
+        hip_z = rec["persons/env_position"][2]
+        assert abs(np.median(depth[mask]) - hip_z) < 400
