@@ -29,15 +29,18 @@ def _core_modules() -> list[str]:
 def test_core_is_torch_and_mujoco_free():
     mods = _core_modules()
     assert {"pedrec.skeleton", "pedrec.geometry", "pedrec.dataset.reader", "pedrec.dataset.validate"} <= set(mods)
-    for mod in mods:
-        code = (
-            f"import sys, {mod}\n"
-            "bad = [m for m in ('torch', 'mujoco', 'torchvision', 'simgen') if m in sys.modules]\n"
-            "print(','.join(bad))\n"
-        )
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO_ROOT,
-                             check=True).stdout.strip()
-        assert out == "", f"import {mod} pulled in {out}"
+    # One interpreter imports them in turn and names the first module after which a forbidden one appears.
+    code = (
+        "import importlib, sys\n"
+        f"for mod in {mods!r}:\n"
+        "    importlib.import_module(mod)\n"
+        "    bad = [m for m in ('torch', 'mujoco', 'torchvision', 'simgen') if m in sys.modules]\n"
+        "    if bad:\n"
+        "        print(mod, ','.join(bad)); break\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO_ROOT,
+                         check=True).stdout.strip()
+    assert out == "", f"import {out.split()[0]} pulled in {out.split()[-1]}"
 
 
 def test_pedrec_never_imports_simgen():
