@@ -2,7 +2,7 @@
 # SIM-C01-style street set rendered with other seeds, bodies, appearances and clips. CPU, 2 cores.
 inherit: quick_cpu.yaml
 name: sim_to_sim_cpu
-out: ../runs/sim_to_sim_cpu
+out: runs/sim_to_sim_cpu
 data:
   train:
     - {kind: pedrec, name: sim_rom, path: ../out/exp/rom, weight: 1.0}

@@ -59,6 +59,9 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     metrics = json.loads((args.run / "eval_c01" / "metrics.json").read_text())
+    epochs = [json.loads(line) for line in (args.run / "metrics.jsonl").read_text().splitlines() if line.strip()]
+    if epochs:  # the run's own epoch timings (survive a resumed script)
+        args.train_seconds = sum(float(e.get("seconds", 0.0)) for e in epochs)
     s2r_path = args.run / "eval_c01" / "sim2real.json"
     s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
     data = {name: _manifest(args.data / name) for name in ("rom", "circle", "c01_val") if (args.data / name).is_dir()}
@@ -71,6 +74,8 @@ def main(argv: list[str] | None = None) -> int:
         "datasets": data,
         "render_seconds": args.render_seconds,
         "train_seconds": args.train_seconds,
+        "train_epochs": len(epochs),
+        "train_samples": sum(int(e.get("samples", 0)) for e in epochs),
         "train_budget": "2 CPU cores (x86_64, shared), no GPU",
         "paper": PAPER,
         "tables": metrics.get("tables", {}),
@@ -97,7 +102,8 @@ def main(argv: list[str] | None = None) -> int:
         lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['frames']} | {d['person_frames']} |")
     lines += [
         "",
-        f"Rendering took {args.render_seconds / 60:.1f} min and training {args.train_seconds / 60:.1f} min on "
+        f"Rendering took {args.render_seconds / 60:.1f} min and training {args.train_seconds / 60:.1f} min "
+        f"({r['train_epochs']} epochs, {r['train_samples']} samples) on "
         f"{r['train_budget']}; renderer: {next(iter(data.values()))['gl_renderer'] if data else '-'}.",
         "Model: PedRecNet with a ResNet-18 backbone, 128x96 input, bins cross-entropy orientation loss, bf16 "
         f"(configs/sim_to_sim_cpu.yaml); flip test: {'on' if r['flip_test'] else 'off'}.",
