@@ -98,7 +98,8 @@ def parse_override(text: str) -> tuple[list[str], Any]:
 def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
     """Apply ``--set`` overrides to a raw config mapping (before typing).
 
-    A numeric path part indexes a list: ``data.train.0.path=DIR`` sets the first training source's path.
+    A numeric path part indexes a list: ``data.train.0.path=DIR`` sets the first training source's path;
+    the index one past the end appends an item (``data.train.2.path=DIR`` adds a third source).
     """
     out = deep_merge({}, data)
     for text in overrides:
@@ -108,8 +109,10 @@ def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
             last = i == len(path) - 1
             where = ".".join(path[: i + 1])
             if isinstance(node, list):
-                if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
+                if not part.lstrip("-").isdigit() or not -len(node) <= int(part) <= len(node):
                     raise ConfigError("--set", where, f"list index out of range (the list has {len(node)} items)")
+                if int(part) == len(node):
+                    node.append({})
                 if last:
                     node[int(part)] = value
                     break

@@ -6,14 +6,13 @@ leaf file, after inheritance); if nothing exists there, against the current work
 
 from __future__ import annotations
 
-import copy
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from pedrec.config import ConfigError, deep_merge, from_dict, load_yaml_with_inheritance, parse_override
+from pedrec.config import ConfigError, apply_overrides, deep_merge, from_dict, load_yaml_with_inheritance
 from pedrec.nn.config import ORIENTATION_LOSSES, ORIENTATION_READOUTS
 
 DATASET_KINDS: tuple[str, ...] = ("pedrec", "coco", "h36m", "tud", "real_persons")
@@ -242,39 +241,6 @@ def expand_stage_defaults(data: dict, source: str = "<config>") -> dict:
         data = dict(data)
         data["stages"] = [deep_merge(defaults, st) if isinstance(st, dict) else st for st in stages]
     return data
-
-
-def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
-    """``--set`` overrides on a raw config mapping; integer parts index lists."""
-    out = copy.deepcopy(data)
-    for text in overrides:
-        keys, value = parse_override(text)
-        node: Any = out
-        for i, part in enumerate(keys):
-            last = i == len(keys) - 1
-            where = ".".join(keys[: i + 1])
-            if isinstance(node, list):
-                if not part.isdigit() or int(part) > len(node):
-                    raise ConfigError("--set", where, f"list index out of range (the list has {len(node)} items)")
-                idx = int(part)
-                if idx == len(node):
-                    node.append({})
-                if last:
-                    node[idx] = value
-                else:
-                    if node[idx] is None:
-                        node[idx] = {}
-                    node = node[idx]
-            elif isinstance(node, dict):
-                if last:
-                    node[part] = value
-                else:
-                    if node.get(part) is None:
-                        node[part] = {}
-                    node = node[part]
-            else:
-                raise ConfigError("--set", ".".join(keys[:i]), "is not a section, cannot set a key inside it")
-    return out
 
 
 __all__ = [

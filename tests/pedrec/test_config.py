@@ -99,7 +99,8 @@ def test_override_list_items():
     out = apply_overrides(data, ["train.1.path=c", "train.-2.path=z"])
     assert out["train"] == [{"path": "z"}, {"path": "c"}]
     assert data["train"] == [{"path": "a"}, {"path": "b"}], "the input is not modified"
-    with pytest.raises(ConfigError, match=r"train.2: list index out of range \(the list has 2 items\)"):
-        apply_overrides(data, ["train.2.path=x"])
+    assert apply_overrides(data, ["train.2.path=x"])["train"][2] == {"path": "x"}, "one past the end appends"
+    with pytest.raises(ConfigError, match=r"train.3: list index out of range \(the list has 2 items\)"):
+        apply_overrides(data, ["train.3.path=x"])
     with pytest.raises(ConfigError, match="n: is not a section"):
         apply_overrides(data, ["n.x=1"])
