@@ -30,6 +30,9 @@ def load_manifest(root: str | os.PathLike) -> dict:
     return manifest
 
 
+LABEL_CACHE_SHARDS = 8  # shards whose person labels a reader keeps in memory
+
+
 class DatasetReader:
     """Random access to the person-frame records of a PedRec dataset directory.
 
@@ -45,7 +48,8 @@ class DatasetReader:
         self._offsets = np.concatenate([[0], np.cumsum(counts)])
         self._files: dict[int, h5py.File] = {}
         self._pid = os.getpid()
-        self._frame_cache: dict[tuple[int, str], np.ndarray] = {}
+        self._frame_cache: dict[tuple[int, str], object] = {}
+        self._label_order: list[tuple[int, str]] = []
         if verify_checksums:
             for s in self.shards:
                 if sha256_file(self.root / s.name) != s.sha256:
@@ -65,7 +69,7 @@ class DatasetReader:
 
     def _file(self, shard: int) -> h5py.File:
         if os.getpid() != self._pid:  # forked worker: never reuse the parent's handles
-            self._files, self._frame_cache, self._pid = {}, {}, os.getpid()
+            self._files, self._frame_cache, self._label_order, self._pid = {}, {}, [], os.getpid()
         if shard not in self._files:
             path = self.root / self.shards[shard].name
             try:
@@ -95,7 +99,7 @@ class DatasetReader:
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        state["_files"], state["_frame_cache"] = {}, {}
+        state["_files"], state["_frame_cache"], state["_label_order"] = {}, {}, []
         return state
 
     # --- bulk label access ----------------------------------------------------------------------
@@ -132,11 +136,22 @@ class DatasetReader:
             self._frame_cache[key] = self._file(shard)[name][()]
         return self._frame_cache[key]
 
+    def _shard_labels(self, shard: int) -> dict[str, np.ndarray]:
+        """Every person field of a shard, read in bulk once (a few small reads instead of one per field and
+        record); the most recent shards stay cached."""
+        key = (shard, "persons")
+        if key not in self._frame_cache:
+            f = self._file(shard)
+            self._frame_cache[key] = {spec.name: f[spec.name][()] for spec in PERSON_FIELDS if spec.name in f}
+            self._label_order.append(key)
+            while len(self._label_order) > LABEL_CACHE_SHARDS:
+                self._frame_cache.pop(self._label_order.pop(0), None)
+        return self._frame_cache[key]
+
     def record(self, index: int) -> dict[str, np.ndarray]:
         """All label fields of one record plus its frame's non-image fields, keyed by field name."""
         shard, local = self.locate(index)
-        f = self._file(shard)
-        out = {spec.name: f[spec.name][local] for spec in PERSON_FIELDS if spec.name in f}
+        out = {name: arr[local] for name, arr in self._shard_labels(shard).items()}
         frame = int(out["persons/frame"])
         for name in ("frames/width", "frames/height", "frames/K", "frames/cam_to_world", "frames/scene_id",
                      "frames/frame_index"):
@@ -150,7 +165,7 @@ class DatasetReader:
     def image(self, index: int) -> np.ndarray:
         """The decoded RGB image of the frame that record `index` belongs to."""
         shard, local = self.locate(index)
-        frame = int(self._file(shard)["persons/frame"][local])
+        frame = int(self._shard_labels(shard)["persons/frame"][local])
         return self.frame_image(shard, frame)
 
     def action_name(self, action_id: int) -> str:
