@@ -36,7 +36,10 @@ class ActorInfo:
     body_height_mm: float = 0.0
     root_body: int = -1
     head_body: int = -1
-    mesh_vertices: list[tuple[int, np.ndarray]] = field(default_factory=list)  # (geom id, local vertices)
+    # points whose projection bounds the whole body: mesh vertex subsets and box corners of other geoms,
+    # in their geom's frame, with the geom each belongs to
+    hull_geoms: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))  # (P,)
+    hull_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # (P, 3)
 
 
 def actor_info(
@@ -82,16 +85,30 @@ def actor_info(
     adjacency = np.zeros((NUM_JOINTS, model.ngeom + 1), dtype=bool)
     for j, geoms in enumerate(adjacent):
         adjacency[j, list(geoms)] = True
-    meshes = []
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=np.float64)
+    hull_geoms, hull_points = [], []
     for g in geom_ids:
         if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
             m = model.geom_dataid[g]
             adr, num = model.mesh_vertadr[m], model.mesh_vertnum[m]
-            verts = np.asarray(model.mesh_vert[adr : adr + num], dtype=np.float64)
-            step = max(1, len(verts) // 200)  # a subset of the hull is plenty for a box
-            meshes.append((int(g), verts[::step]))
+            pts = np.asarray(model.mesh_vert[adr : adr + num], dtype=np.float64)
+            pts = pts[:: max(1, len(pts) // 200)]  # a subset of the hull is plenty for a box
+        else:
+            pts = model.geom_aabb[g, :3] + model.geom_aabb[g, 3:] * corners
+        hull_geoms.append(np.full(len(pts), g, dtype=np.int64))
+        hull_points.append(pts)
     return ActorInfo(
-        track_id, prefix, site_ids, geom_ids, adjacent, adjacency, surface, root_body=root, mesh_vertices=meshes, **meta
+        track_id,
+        prefix,
+        site_ids,
+        geom_ids,
+        adjacent,
+        adjacency,
+        surface,
+        root_body=root,
+        hull_geoms=np.concatenate(hull_geoms) if hull_geoms else np.zeros(0, np.int64),
+        hull_points=np.concatenate(hull_points) if hull_points else np.zeros((0, 3)),
+        **meta,
     )
 
 
@@ -105,26 +122,23 @@ def _in_subtree(model: mujoco.MjModel, body: int, root: int) -> bool:
 
 def owner_maps(model: mujoco.MjModel, seg: np.ndarray, actors: list[ActorInfo]) -> tuple[np.ndarray, np.ndarray]:
     """Segmentation (H,W,2: object id, object type) -> (owner track id map, geom id map)."""
-    geom_owner = np.append(geom_owners(model, actors), SCENERY)
     objid, objtype = seg[..., 0], seg[..., 1]
-    is_geom = (objtype == int(mujoco.mjtObj.mjOBJ_GEOM)) & (objid >= 0)
-    geom_map = np.where(is_geom, objid, -1)
-    owner = np.where(is_geom, geom_owner[np.where(is_geom, objid, model.ngeom)], SCENERY)
-    owner = np.where(objid < 0, BACKGROUND, owner)
+    lut = np.concatenate([[BACKGROUND], geom_owners(model, actors)])  # indexed by object id + 1
+    owner = lut[np.clip(objid, -1, model.ngeom - 1) + 1]
+    geom_map = objid.astype(np.int64)
+    other = (objtype != int(mujoco.mjtObj.mjOBJ_GEOM)) & (objid >= 0)  # e.g. a skin or flex: scenery
+    if other.any():
+        owner[other] = SCENERY
+        geom_map[other] = -1
     return owner, geom_map
 
 
 def full_box(model: mujoco.MjModel, data: mujoco.MjData, actor: ActorInfo, camera: CameraPose) -> np.ndarray:
     """Box (x, y, w, h) of the actor's whole projected body (meshes, else geom bounding boxes), unclipped."""
-    pts = []
-    for g, verts in actor.mesh_vertices:
-        pts.append(data.geom_xpos[g] + verts @ data.geom_xmat[g].reshape(3, 3).T)
-    others = [g for g in actor.geom_ids if g not in {m for m, _ in actor.mesh_vertices}]
-    for g in others:
-        c, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
-        corners = c + half * np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-        pts.append(data.geom_xpos[g] + corners @ data.geom_xmat[g].reshape(3, 3).T)
-    cam = camera.world_to_cam_mm(np.concatenate(pts))
+    g = actor.hull_geoms
+    R = data.geom_xmat[g].reshape(-1, 3, 3)
+    world = data.geom_xpos[g] + np.einsum("pij,pj->pi", R, actor.hull_points)
+    cam = camera.world_to_cam_mm(world)
     cam = cam[cam[:, 2] > 1.0]
     if len(cam) == 0:
         return np.zeros(4, np.float32)

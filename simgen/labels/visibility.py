@@ -135,8 +135,11 @@ def joint_visibility(
 
 def visible_box(owner_map: np.ndarray, track_id: int) -> tuple[np.ndarray, int]:
     """Box (x, y, w, h) of the actor's visible pixels (corner-origin px) and the pixel count."""
-    rows, cols = np.nonzero(owner_map == track_id)
-    if rows.size == 0:
+    mask = owner_map == track_id
+    count = int(np.count_nonzero(mask))
+    if count == 0:
         return np.zeros(4, np.float32), 0
-    x0, x1, y0, y1 = cols.min(), cols.max() + 1, rows.min(), rows.max() + 1
-    return np.array([x0, y0, x1 - x0, y1 - y0], np.float32), int(rows.size)
+    rows = np.flatnonzero(mask.any(axis=1))
+    cols = np.flatnonzero(mask.any(axis=0))
+    x0, x1, y0, y1 = cols[0], cols[-1] + 1, rows[0], rows[-1] + 1
+    return np.array([x0, y0, x1 - x0, y1 - y0], np.float32), count
