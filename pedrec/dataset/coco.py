@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import contextlib
 import io
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
 from pedrec.dataset.files import ImageFile, load_json, require_dir, require_key
 from pedrec.dataset.mebow import load_mebow_orientations, mebow_key, mebow_phi
-from pedrec.dataset.sample import Sample
+from pedrec.dataset.sample import Sample, SampleList
 from pedrec.skeleton import from_coco17
 
 #: Placeholder theta for samples that have body phi but no theta label (flag has_body_theta is False).
@@ -31,7 +31,7 @@ def _person_category_id(data: dict, path: Path) -> int:
     return 1
 
 
-class CocoKeypoints(Sequence):
+class CocoKeypoints(SampleList):
     """COCO person-keypoint annotations as a list of :class:`Sample`.
 
     Args:
@@ -165,13 +165,7 @@ class CocoKeypoints(Sequence):
     def __len__(self) -> int:
         return len(self._ann_ids)
 
-    def __getitem__(self, index: int) -> Sample:  # type: ignore[override]
-        if isinstance(index, slice):
-            return [self[i] for i in range(*index.indices(len(self)))]
-        n = len(self)
-        if not -n <= index < n:
-            raise IndexError(f"{self.dataset_name}: index {index} out of range for {n} samples")
-        index %= n
+    def _sample(self, index: int) -> Sample:
         kps = self._keypoints[index]
         joints, mapped = from_coco17(kps)
         labelled = mapped & (joints[:, 2] > 0)

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from pedrec.dataset.files import ImageFile, require_dir, require_file
-from pedrec.dataset.sample import Sample
+from pedrec.dataset.sample import Sample, SampleList
 from pedrec.geometry import intrinsics
 from pedrec.skeleton import H36M17_TO_PEDREC, NUM_JOINTS, ROOT_JOINT, from_h36m32
 
@@ -93,7 +93,7 @@ def parse_imgname(name: str) -> dict[str, object]:
     }
 
 
-class H36M(Sequence):
+class H36M(SampleList):
     """Human3.6M samples from an mmpose-preprocessed annotation npz.
 
     Args:
@@ -202,13 +202,7 @@ class H36M(Sequence):
     def __len__(self) -> int:
         return len(self._names)
 
-    def __getitem__(self, index: int) -> Sample:  # type: ignore[override]
-        if isinstance(index, slice):
-            return [self[i] for i in range(*index.indices(len(self)))]
-        n = len(self)
-        if not -n <= index < n:
-            raise IndexError(f"{self.dataset_name}: index {index} out of range for {n} samples")
-        index %= n
+    def _sample(self, index: int) -> Sample:
         info = self._info[index]
         K = None
         if self.cameras is not None:

@@ -8,17 +8,16 @@ No 3D and no orientation labels.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from pedrec.dataset.files import ImageFile, load_json, require_key
-from pedrec.dataset.sample import Sample
+from pedrec.dataset.sample import Sample, SampleList
 from pedrec.skeleton import NUM_JOINTS, from_coco17
 
 
-class RealPersons(Sequence):
+class RealPersons(SampleList):
     """The persons of a ``persons.json`` (a list of entries with ``id``, ``image``, ``bbox``)."""
 
     def __init__(self, persons_file: str | Path, *, dataset_name: str = "real_persons") -> None:
@@ -61,13 +60,7 @@ class RealPersons(Sequence):
     def num_with_keypoints(self) -> int:
         return int(np.any(self._keypoints[:, :, 2] > 0, axis=1).sum())
 
-    def __getitem__(self, index: int) -> Sample:  # type: ignore[override]
-        if isinstance(index, slice):
-            return [self[i] for i in range(*index.indices(len(self)))]
-        n = len(self)
-        if not -n <= index < n:
-            raise IndexError(f"{self.dataset_name}: index {index} out of range for {n} samples")
-        index %= n
+    def _sample(self, index: int) -> Sample:
         joints, mapped = from_coco17(self._keypoints[index])
         labelled = mapped & (joints[:, 2] > 0)
         supported = labelled if self._occlusion[index] else np.zeros(NUM_JOINTS, dtype=bool)

@@ -7,7 +7,7 @@ Torch-free: the training code turns samples into tensors.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -68,3 +68,23 @@ class Sample:
     @property
     def has_orientation(self) -> bool:
         return self.has_body_theta or self.has_body_phi or self.has_head_theta or self.has_head_phi
+
+
+class SampleList(Sequence):
+    """Base of the dataset readers: indexing (negative indices, slices, range errors naming the dataset).
+
+    Subclasses set `dataset_name`, implement `__len__` and `_sample(index)` for 0 <= index < len.
+    """
+
+    dataset_name: str = "dataset"
+
+    def _sample(self, index: int) -> Sample:
+        raise NotImplementedError
+
+    def __getitem__(self, index):  # type: ignore[override]
+        if isinstance(index, slice):
+            return [self._sample(i) for i in range(*index.indices(len(self)))]
+        n = len(self)
+        if not -n <= index < n:
+            raise IndexError(f"{self.dataset_name}: index {index} out of range for {n} samples")
+        return self._sample(index % n)

@@ -23,7 +23,7 @@ import numpy as np
 
 from pedrec.dataset.coco import UNLABELLED_THETA
 from pedrec.dataset.files import ImageFile, require_dir, require_file
-from pedrec.dataset.sample import Sample
+from pedrec.dataset.sample import Sample, SampleList
 from pedrec.geometry import tud_to_phi
 
 SPLIT_FILES: dict[str, tuple[str, ...]] = {
@@ -99,7 +99,7 @@ def read_orientation_csv(path: str | Path) -> dict[tuple[str, str], list[float]]
     return dict(out)
 
 
-class TudMultiview(Sequence):
+class TudMultiview(SampleList):
     """TUD multiview pedestrians of one split, one :class:`Sample` per annotated person.
 
     Args:
@@ -171,13 +171,7 @@ class TudMultiview(Sequence):
         p = Path(name)
         return p if p.is_absolute() else self.root / p
 
-    def __getitem__(self, index: int) -> Sample:  # type: ignore[override]
-        if isinstance(index, slice):
-            return [self[i] for i in range(*index.indices(len(self)))]
-        n = len(self)
-        if not -n <= index < n:
-            raise IndexError(f"{self.dataset_name}: index {index} out of range for {n} samples")
-        index %= n
+    def _sample(self, index: int) -> Sample:
         name = self._images[index]
         k = int(self._index_in_image[index])
         sample = Sample(
