@@ -16,6 +16,7 @@ is a persons.json, an object with ``annotations`` a COCO file). Torch-free.
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -46,6 +47,9 @@ class DatasetSpec:
     text: str = ""
 
 
+_MEBOW_KEY = re.compile(r"\d+_\d+")  # "<image_id>_<annotation_id>"
+
+
 def detect_kind(path: Path) -> str:
     """Guess the dataset kind of a path from its layout or its first bytes (JSON files)."""
     if path.is_dir():
@@ -71,7 +75,9 @@ def detect_kind(path: Path) -> str:
         raise ValueError(f"{path}: not valid JSON (line {exc.lineno}): {exc.msg}") from None
     if isinstance(data, dict) and "annotations" in data:
         return "coco"
-    if isinstance(data, dict) and data and all(isinstance(v, (int, float)) for v in data.values()):
+    if isinstance(data, dict) and data and all(
+        isinstance(v, (int, float)) and _MEBOW_KEY.fullmatch(str(k)) for k, v in data.items()
+    ):
         return "mebow"
     raise ValueError(f"{path}: not a COCO keypoints, MEBOW or persons.json file")
 

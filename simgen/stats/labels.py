@@ -11,21 +11,19 @@ no such label. Definitions (also in docs/stats.md and the report):
 
 from __future__ import annotations
 
-import json
 import os
-import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from pedrec.dataset.spec import KINDS, detect_kind
 from pedrec.skeleton import NUM_JOINTS
 
 #: (image RGB, joints_2d (26, 2) px, joints valid (26,), bbox (4,) xywh) for one record.
 Thumbnail = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
-KINDS: tuple[str, ...] = ("pedrec", "coco", "mebow", "real_persons", "h36m", "tud")
 _CHUNK = 100_000
 
 
@@ -240,36 +238,6 @@ def from_mebow_only(path: str | os.PathLike, name: str | None = None) -> Dataset
 
 
 # --- dispatch ---------------------------------------------------------------------------------
-
-_MEBOW_HEAD = re.compile(r'^\s*\{\s*"\d+_\d+"\s*:')
-
-
-def detect_kind(path: Path) -> str:
-    """Guess the dataset kind of a path from its layout or its first bytes (JSON files)."""
-    if path.is_dir():
-        if (path / "manifest.json").is_file():
-            return "pedrec"
-        raise ValueError(
-            f"{path}: a directory without manifest.json; prefix it with its kind (h36m:DIR, tud:DIR) "
-            f"or give a PedRec dataset directory"
-        )
-    if not path.is_file():
-        raise FileNotFoundError(f"dataset not found: {path}")
-    if path.suffix.lower() != ".json":
-        raise ValueError(f"{path}: cannot tell the dataset kind; prefix it with one of {', '.join(KINDS)}")
-    with open(path, encoding="utf-8", errors="replace") as f:
-        head = f.read(1 << 16)
-    if head.lstrip().startswith("["):
-        return "real_persons"
-    if _MEBOW_HEAD.match(head):
-        return "mebow"
-    if '"annotations"' in head or '"images"' in head:
-        return "coco"
-    data = json.loads(Path(path).read_text(encoding="utf-8"))  # big 'info' blocks: look at the keys
-    if isinstance(data, dict) and "annotations" in data:
-        return "coco"
-    raise ValueError(f"{path}: not a COCO keypoints, MEBOW or persons.json file")
-
 
 def parse_spec(spec: str) -> tuple[str | None, str | None, Path]:
     """'[NAME=][KIND:]PATH' -> (name, kind, path)."""
