@@ -14,6 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
+#: Input normalisation of the RGB crops (ImageNet statistics, images in [0, 1]).
+IMAGENET_MEAN: np.ndarray = np.array([0.485, 0.456, 0.406], dtype=np.float32)
+IMAGENET_STD: np.ndarray = np.array([0.229, 0.224, 0.225], dtype=np.float32)
+IMAGENET_MEAN.setflags(write=False)
+IMAGENET_STD.setflags(write=False)
 #: 3D target normalisation: ``(mm + JOINTS_3D_OFFSET_MM) / JOINTS_3D_RANGE_MM``.
 JOINTS_3D_OFFSET_MM: float = 1500.0
 JOINTS_3D_RANGE_MM: float = 3000.0

@@ -14,8 +14,6 @@ from pedrec.nn.softargmax import circular_expectation, linear_expectation
 from pedrec.skeleton import NUM_JOINTS
 
 #: ImageNet normalisation expected on the input crop (RGB in [0, 1], then (x - mean) / std).
-IMAGENET_MEAN: tuple[float, float, float] = (0.485, 0.456, 0.406)
-IMAGENET_STD: tuple[float, float, float] = (0.229, 0.224, 0.225)
 
 
 class PedRecOutput(NamedTuple):

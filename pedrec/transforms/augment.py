@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pedrec.codecs import encode_joints_2d, encode_joints_3d, encode_orientation
+from pedrec.codecs import IMAGENET_MEAN, IMAGENET_STD, encode_joints_2d, encode_joints_3d, encode_orientation
 from pedrec.dataset.sample import Sample
 from pedrec.geometry import flip_joint_flags, flip_joints_2d, flip_joints_3d, flip_orientation
 from pedrec.transforms.crops import (
@@ -36,10 +36,6 @@ from pedrec.transforms.crops import (
 )
 
 #: ImageNet normalisation of RGB in [0, 1] (the same values as pedrec.nn.model, which is torch-side).
-IMAGENET_MEAN: np.ndarray = np.array([0.485, 0.456, 0.406], dtype=np.float32)
-IMAGENET_STD: np.ndarray = np.array([0.229, 0.224, 0.225], dtype=np.float32)
-IMAGENET_MEAN.setflags(write=False)
-IMAGENET_STD.setflags(write=False)
 
 
 @dataclass(frozen=True)
