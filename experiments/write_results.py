@@ -153,12 +153,15 @@ def main(argv: list[str] | None = None) -> int:
         import cv2
 
         img = cv2.imread(str(sheet))
-        scale = min(1.0, 1600 / img.shape[1])
+        scale = min(1.0, 1100 / img.shape[1])
         small = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
         (args.out / "images").mkdir(exist_ok=True)
-        cv2.imwrite(str(args.out / "images" / "real_persons_orientation.jpg"), small, [cv2.IMWRITE_JPEG_QUALITY, 85])
+        cv2.imwrite(str(args.out / "images" / "real_persons_orientation.jpg"), small, [cv2.IMWRITE_JPEG_QUALITY, 80])
         lines.append("")
         lines.append("![orientation arrows on real persons](images/real_persons_orientation.jpg)")
+    notes = Path(__file__).with_name("results_notes.md")
+    if notes.is_file():  # the run's assessment, kept beside the script so a rerun keeps it
+        lines += ["", notes.read_text().rstrip()]
     (args.out / "results.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out / 'results.md'} and {args.out / 'results.json'}")
     return 0

@@ -55,6 +55,21 @@ def fit_background(photo: np.ndarray, width: int, height: int, rng: np.random.Ge
     return cv2.resize(crop, (width, height), interpolation=cv2.INTER_AREA)
 
 
+NOISE_MARGIN = 64  # px: noise patterns are windows of a larger field at a per-frame offset
+_NOISE_FIELDS: dict[tuple[int, ...], np.ndarray] = {}
+
+
+def _noise(shape: tuple[int, ...], seed: int) -> np.ndarray:
+    """Unit Gaussian noise of `shape` for a frame: a window, at an offset drawn from `seed`, of a field made once
+    per process from a fixed seed. Deterministic, and ~4x cheaper than drawing fresh noise for every frame."""
+    field = _NOISE_FIELDS.get(shape)
+    if field is None:
+        big = (shape[0] + NOISE_MARGIN, shape[1] + NOISE_MARGIN) + tuple(shape[2:])
+        field = _NOISE_FIELDS[shape] = np.random.default_rng(0x5EED).standard_normal(big, dtype=np.float32)
+    dy, dx = np.random.default_rng(seed).integers(0, NOISE_MARGIN, 2)
+    return np.ascontiguousarray(field[dy : dy + shape[0], dx : dx + shape[1]])
+
+
 def apply_sensor(
     rgb: np.ndarray, fx: SensorEffects, background: np.ndarray | None = None, background_mask: np.ndarray | None = None
 ) -> np.ndarray:
@@ -68,8 +83,5 @@ def apply_sensor(
     if fx.blur_sigma > 0:
         img = cv2.GaussianBlur(img, (0, 0), fx.blur_sigma)
     if fx.noise_std > 0:
-        noise = np.empty(img.shape, np.int16)
-        cv2.setRNGSeed(fx.seed)  # OpenCV's generator is several times faster than numpy's here
-        cv2.randn(noise, 0.0, float(fx.noise_std))
-        img = cv2.add(img, noise, dtype=cv2.CV_8U)
+        img = cv2.add(img, _noise(img.shape, fx.seed) * np.float32(fx.noise_std), dtype=cv2.CV_8U)
     return np.ascontiguousarray(img)

@@ -13,6 +13,8 @@ from simgen.humanoid.joints import HINGE_NAMES
 from simgen.mocap.clip import Clip
 
 CLIP_SUFFIXES = (".bvh", ".amc")
+RENDER_IK_STEPS = 2  # IK steps per rendered frame (warm-started from the previous one)
+RENDER_IK_FIRST_STEPS = 12
 
 
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -90,7 +92,11 @@ def retarget_frames(clip: Clip, body: BodyParams, frames: np.ndarray) -> np.ndar
     frames = np.asarray(frames, dtype=np.int64)
     distinct = np.unique(frames)
     z_up = clip.to_z_up() if clip.up_axis != "z" else clip
-    qpos = retarget_clip(z_up, body, rig="auto", frames=distinct).qpos
+    # Fewer IK steps than retarget_clip's defaults: the labels come from the humanoid's own pose, so a
+    # millimetre more or less of fidelity to the clip does not change their exactness, only the render speed.
+    qpos = retarget_clip(
+        z_up, body, rig="auto", frames=distinct, iterations=RENDER_IK_STEPS, first_iterations=RENDER_IK_FIRST_STEPS
+    ).qpos
     return qpos[np.searchsorted(distinct, frames)]
 
 
