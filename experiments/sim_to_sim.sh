@@ -3,8 +3,9 @@
 # validation set (disjoint seeds, body and appearance seed ranges and motion clips), train the CPU configuration,
 # evaluate on the validation set and on the real persons, and write docs/results.md + docs/results.json.
 # Every step resumes: run it again after an interruption.
-#   bash experiments/sim_to_sim.sh            (about 1 hour on 2 CPU cores)
-# Scale with ROM_SHARDS / CIRCLE_SHARDS / C01_SHARDS / EPOCHS.
+#   bash experiments/sim_to_sim.sh            (about 1 h 30 min on 2 CPU cores)
+# On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
+# Scale with ROM_SHARDS / CIRCLE_SHARDS / C01_SHARDS / EPOCHS (cycle 1) / EPOCHS2 (cycle 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
@@ -16,31 +17,48 @@ ROM_SHARDS=${ROM_SHARDS:-24}
 CIRCLE_SHARDS=${CIRCLE_SHARDS:-24}
 C01_SHARDS=${C01_SHARDS:-10}
 EPOCHS=${EPOCHS:-20}
+EPOCHS2=${EPOCHS2:-15}
+render_s=0
+render() {  # simgen render, adding its wall time to render_s
+  local t0; t0=$(date +%s)
+  "$BIN/simgen" render "$@" --quiet
+  render_s=$((render_s + $(date +%s) - t0))
+}
 mkdir -p "$OUT" docs
-start=$(date +%s)
 
 # Training data: built-in procedural motions (+ the SNU-rig CMU clips for ROM when ../shared is there),
 # bodies and appearances from seeds 0..100000.
 ROM_CLIPS="[]"
 [ -d "$SHARED/cmu_mocap/snu_30fps_19joint" ] && ROM_CLIPS="[$SHARED/cmu_mocap/snu_30fps_19joint]"
-"$BIN/simgen" render --scenario rom --seed 100 --out "$OUT/rom" --set shards="$ROM_SHARDS" \
-  --set actors.clips="$ROM_CLIPS" --quiet
-"$BIN/simgen" render --scenario circle --seed 101 --out "$OUT/circle" --set shards="$CIRCLE_SHARDS" --quiet
+render --scenario rom --seed 100 --out "$OUT/rom" --set shards="$ROM_SHARDS" \
+  --set actors.clips="$ROM_CLIPS"
+render --scenario circle --seed 101 --out "$OUT/circle" --set shards="$CIRCLE_SHARDS"
 # Validation: a street scene, other seeds, bodies/appearances from 200000..300000, other clips
 # (the MotionBuilder- and DAZ-rig CMU clips when available).
 C01_CLIPS="[]"
 [ -d "$SHARED/cmu_mocap/mb_friendly" ] && C01_CLIPS="[$SHARED/cmu_mocap/mb_friendly, $SHARED/cmu_mocap/daz_friendly]"
-"$BIN/simgen" render --scenario c01 --seed 200 --out "$OUT/c01_val" --set shards="$C01_SHARDS" \
-  --set actors.clips="$C01_CLIPS" --set actors.clip_share=0.3 --quiet
-render_end=$(date +%s)
+render --scenario c01 --seed 200 --out "$OUT/c01_val" --set shards="$C01_SHARDS" \
+  --set actors.clips="$C01_CLIPS" --set actors.clip_share=0.3
 for d in rom circle c01_val; do "$BIN/simgen" validate "$OUT/$d"; done
 "$BIN/simgen" stats "$OUT/rom" "$OUT/circle" "$OUT/c01_val" --out "$OUT/stats" >/dev/null
 
 RESUME=""
 [ -f "$RUN/last.pt" ] && RESUME="--resume"
 "$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "stages.0.unfrozen_epochs=$EPOCHS" $RESUME
-train_end=$(date +%s)
-"$BIN/pedrec" eval --checkpoint "$RUN/last.pt" --data "$OUT/c01_val" --out "$RUN/eval_c01" --flip-test \
+
+# Cycle 2 (the paper repeats its 1cycle schedule): twice the training data, from cycle 1's weights.
+render --scenario rom --seed 102 --out "$OUT/rom2" --set shards="$ROM_SHARDS" \
+  --set actors.clips="$ROM_CLIPS"
+render --scenario circle --seed 103 --out "$OUT/circle2" --set shards="$CIRCLE_SHARDS"
+for d in rom2 circle2; do "$BIN/simgen" validate "$OUT/$d"; done
+RUN2=${RUN}_c2
+RESUME=""
+[ -f "$RUN2/last.pt" ] && RESUME="--resume"
+"$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "out=$RUN2" --set "init_checkpoint=$RUN/last.pt" \
+  --set "stages.0.unfrozen_epochs=$EPOCHS2" \
+  --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.0}" \
+  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 2.0}" $RESUME
+"$BIN/pedrec" eval --checkpoint "$RUN2/last.pt" --data "$OUT/c01_val" --out "$RUN2/eval_c01" --flip-test \
   --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
-"$BIN/python" experiments/write_results.py --run "$RUN" --data "$OUT" --render-seconds $((render_end - start)) \
-  --train-seconds $((train_end - render_end)) --out docs
+"$BIN/python" experiments/write_results.py --run "$RUN2" --also-trained "$RUN" --data "$OUT" \
+  --render-seconds "$render_s" --out docs

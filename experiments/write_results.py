@@ -53,18 +53,22 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--run", required=True, type=Path)
     ap.add_argument("--data", required=True, type=Path)
+    ap.add_argument("--also-trained", type=Path, action="append", default=[],
+                    help="earlier runs this one continued from (their epochs count towards the training time)")
     ap.add_argument("--render-seconds", type=float, default=0.0)
     ap.add_argument("--train-seconds", type=float, default=0.0)
     ap.add_argument("--out", type=Path, default=Path("docs"))
     args = ap.parse_args(argv)
 
     metrics = json.loads((args.run / "eval_c01" / "metrics.json").read_text())
-    epochs = [json.loads(line) for line in (args.run / "metrics.jsonl").read_text().splitlines() if line.strip()]
+    epochs = [json.loads(line) for run in [*args.also_trained, args.run]
+              for line in (run / "metrics.jsonl").read_text().splitlines() if line.strip()]
     if epochs:  # the run's own epoch timings (survive a resumed script)
         args.train_seconds = sum(float(e.get("seconds", 0.0)) for e in epochs)
     s2r_path = args.run / "eval_c01" / "sim2real.json"
     s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
-    data = {name: _manifest(args.data / name) for name in ("rom", "circle", "c01_val") if (args.data / name).is_dir()}
+    names = ("rom", "circle", "rom2", "circle2", "c01_val")
+    data = {name: _manifest(args.data / name) for name in names if (args.data / name).is_dir()}
     results = {k: metrics.get(k) for k in KEYS}
     results.update({
         "real_2d_ap": s2r.get("real_2d_ap"),
@@ -103,7 +107,8 @@ def main(argv: list[str] | None = None) -> int:
     lines += [
         "",
         f"Rendering took {args.render_seconds / 60:.1f} min and training {args.train_seconds / 60:.1f} min "
-        f"({r['train_epochs']} epochs, {r['train_samples']} samples) on "
+        f"({r['train_epochs']} epochs, {r['train_samples']} samples, in {1 + len(args.also_trained)} 1cycle "
+        f"cycle(s)) on "
         f"{r['train_budget']}; renderer: {next(iter(data.values()))['gl_renderer'] if data else '-'}.",
         "Model: PedRecNet with a ResNet-18 backbone, 128x96 input, bins cross-entropy orientation loss, bf16 "
         f"(configs/sim_to_sim_cpu.yaml); flip test: {'on' if r['flip_test'] else 'off'}.",
