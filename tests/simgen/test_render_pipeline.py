@@ -117,7 +117,8 @@ def test_resume_after_sigkill(reference, tmp_path):
 
 
 def test_ray_backend(reference, tmp_path):
-    ray = pytest.importorskip("ray", reason="ray is installed with the dev extra")
+    import ray  # installed with the dev extra
+
     out = tmp_path / "ray"
     try:
         run_render(load_scenario("circle", TINY), 7, out, backend="ray", quiet=True)
