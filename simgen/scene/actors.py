@@ -10,25 +10,12 @@ import numpy as np
 
 from simgen.humanoid.body import BodyParams
 from simgen.humanoid.joints import HINGE_NAMES
+from simgen.mocap import quaternion as quat
 from simgen.mocap.clip import Clip
 
 CLIP_SUFFIXES = (".bvh", ".amc")
 RENDER_IK_STEPS = 2  # IK steps per rendered frame (warm-started from the previous one)
 RENDER_IK_FIRST_STEPS = 12
-
-
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    w1, x1, y1, z1 = np.moveaxis(a, -1, 0)
-    w2, x2, y2, z2 = np.moveaxis(b, -1, 0)
-    return np.stack(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ],
-        axis=-1,
-    )
 
 
 def place(qpos: np.ndarray, yaw_deg: float, offset: np.ndarray) -> np.ndarray:
@@ -39,7 +26,7 @@ def place(qpos: np.ndarray, yaw_deg: float, offset: np.ndarray) -> np.ndarray:
     R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     q[:, :3] = q[:, :3] @ R.T + np.asarray(offset, dtype=np.float64)
     qz = np.array([np.cos(a / 2), 0.0, 0.0, np.sin(a / 2)])
-    q[:, 3:7] = _quat_mul(np.broadcast_to(qz, q[:, 3:7].shape), q[:, 3:7])
+    q[:, 3:7] = quat.multiply(qz, q[:, 3:7])
     return q
 
 
