@@ -199,6 +199,24 @@ class H36M(SampleList):
         cams = root / "annotation_body3d" / "cameras.pkl"
         return cls(ann, root / "images", cameras_file=cams, **kwargs)
 
+    @classmethod
+    def open(cls, path: str | Path, split: str = "test", fps: int = 10, **kwargs) -> H36M:
+        """H36M from a root folder (``<root>/annotation_body3d/fps<fps>/h36m_<split>.npz``) or one annotation
+        npz of that layout; images from ``<root>/images`` (else beside the npz); cameras.pkl when present."""
+        path = Path(path)
+        if path.is_dir():
+            root = path
+            npz = root / "annotation_body3d" / f"fps{fps}" / f"h36m_{split}.npz"
+            if not npz.is_file():
+                raise FileNotFoundError(f"H36M annotation file not found: {npz} (split {split!r}, fps {fps})")
+        elif path.is_file():
+            npz, root = path, path.parent.parent.parent
+        else:
+            raise FileNotFoundError(f"H36M annotation file or root folder not found: {path}")
+        images = root / "images" if (root / "images").is_dir() else npz.parent
+        cameras = root / "annotation_body3d" / "cameras.pkl"
+        return cls(npz, images, cameras_file=cameras if cameras.is_file() else None, **kwargs)
+
     def __len__(self) -> int:
         return len(self._names)
 

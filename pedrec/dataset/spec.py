@@ -75,8 +75,10 @@ def detect_kind(path: Path) -> str:
         raise ValueError(f"{path}: not valid JSON (line {exc.lineno}): {exc.msg}") from None
     if isinstance(data, dict) and "annotations" in data:
         return "coco"
-    if isinstance(data, dict) and data and all(
-        isinstance(v, (int, float)) and _MEBOW_KEY.fullmatch(str(k)) for k, v in data.items()
+    if (
+        isinstance(data, dict)
+        and data
+        and all(isinstance(v, (int, float)) and _MEBOW_KEY.fullmatch(str(k)) for k, v in data.items())
     ):
         return "mebow"
     raise ValueError(f"{path}: not a COCO keypoints, MEBOW or persons.json file")
@@ -147,7 +149,10 @@ def open_samples(spec: str | DatasetSpec) -> tuple[Sequence[Sample], DatasetSpec
             require = bool(_int_option(s, "require_orientation", 0))
         images = s.images or ann.parent
         ds = CocoKeypoints(
-            ann, images, orientations=orient, require_orientation=require,
+            ann,
+            images,
+            orientations=orient,
+            require_orientation=require,
             min_keypoints=_int_option(s, "min_keypoints", 1),
         )
         return ds, s
@@ -168,21 +173,11 @@ def _open_h36m(s: DatasetSpec) -> Sequence[Sample]:
     """H36M from a root folder (split/fps options) or one annotation npz; cameras.pkl is optional."""
     from pedrec.dataset.h36m import H36M
 
-    path = s.path
-    split, fps = s.options.get("split", "test"), _int_option(s, "fps", 10)
-    if path.is_dir():
-        root = path
-        npz = root / "annotation_body3d" / f"fps{fps}" / f"h36m_{split}.npz"
-        if not npz.is_file():
-            raise FileNotFoundError(f"H36M annotation file not found: {npz} (options split=, fps=)")
-    elif path.is_file():
-        npz, root = path, path.parent.parent.parent  # <root>/annotation_body3d/fps<F>/h36m_<split>.npz
-    else:
-        raise FileNotFoundError(f"H36M annotation file or root folder not found: {path}")
-    images = root / "images" if (root / "images").is_dir() else npz.parent
-    cameras = root / "annotation_body3d" / "cameras.pkl"
     subjects = s.options.get("subjects")
-    return H36M(
-        npz, images, cameras_file=cameras if cameras.is_file() else None,
-        subsample=_int_option(s, "subsample", 1), subjects=subjects.split("+") if subjects else None,
+    return H36M.open(
+        s.path,
+        split=s.options.get("split", "test"),
+        fps=_int_option(s, "fps", 10),
+        subsample=_int_option(s, "subsample", 1),
+        subjects=subjects.split("+") if subjects else None,
     )

@@ -239,6 +239,7 @@ def from_mebow_only(path: str | os.PathLike, name: str | None = None) -> Dataset
 
 # --- dispatch ---------------------------------------------------------------------------------
 
+
 def parse_spec(spec: str) -> tuple[str | None, str | None, Path]:
     """'[NAME=][KIND:]PATH' -> (name, kind, path)."""
     name = None
@@ -307,16 +308,4 @@ def _open_h36m(path: Path, opt: OpenOptions):
     """H36M from a root folder (split/fps from the options) or one annotation npz; cameras.pkl is optional."""
     from pedrec.dataset.h36m import H36M
 
-    if path.is_dir():
-        root = path
-        npz = root / "annotation_body3d" / f"fps{opt.h36m_fps}" / f"h36m_{opt.h36m_split}.npz"
-        if not npz.is_file():
-            raise FileNotFoundError(f"H36M annotation file not found: {npz} (see --h36m-split / --h36m-fps)")
-    elif path.is_file():
-        # <root>/annotation_body3d/fps<F>/h36m_<split>.npz with images in <root>/images
-        npz, root = path, path.parent.parent.parent
-    else:
-        raise FileNotFoundError(f"H36M annotation file or root folder not found: {path}")
-    images = root / "images" if (root / "images").is_dir() else npz.parent
-    cameras = root / "annotation_body3d" / "cameras.pkl"
-    return H36M(npz, images, cameras_file=cameras if cameras.is_file() else None, subsample=opt.h36m_subsample)
+    return H36M.open(path, split=opt.h36m_split, fps=opt.h36m_fps, subsample=opt.h36m_subsample)
