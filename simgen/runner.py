@@ -68,11 +68,11 @@ def prepare_output(out_dir: Path, cfg: ScenarioConfig, seed: int) -> dict:
     return job
 
 
-def done_shards(out_dir: Path) -> dict[int, ShardInfo]:
-    """Shards already written completely (sidecar present and checksum matching)."""
+def done_shards(out_dir: Path, verify: bool = True) -> dict[int, ShardInfo]:
+    """Shards already written completely (sidecar present; with `verify`, checksum matching too)."""
     done = {}
     for info in completed_shards(out_dir):
-        if sha256_file(out_dir / info.name) == info.sha256:
+        if not verify or sha256_file(out_dir / info.name) == info.sha256:
             done[int(Path(info.name).stem)] = info
     return done
 
@@ -146,7 +146,7 @@ def run_render(
         if bar is not None:
             bar.close()
     elapsed = time.perf_counter() - t0
-    done = done_shards(out)
+    done = done_shards(out, verify=False)  # verified above or just written
     manifest_path = None
     if all(s in done for s in range(cfg.shards)):
         from simgen.scenarios import ACTIONS
