@@ -3,9 +3,10 @@
 # validation set (disjoint seeds, body and appearance seed ranges and motion clips), train the CPU configuration,
 # evaluate on the validation set and on the real persons, and write docs/results.md + docs/results.json.
 # Every step resumes: run it again after an interruption.
-#   bash experiments/sim_to_sim.sh            (about 1 h 30 min on 2 CPU cores)
+#   bash experiments/sim_to_sim.sh            (about 2 h 30 min on 2 CPU cores)
 # On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
-# Scale with ROM_SHARDS / CIRCLE_SHARDS / C01_SHARDS / EPOCHS (cycle 1) / EPOCHS2 (cycle 2).
+# Scale with ROM_SHARDS / CIRCLE_SHARDS / C01_SHARDS / EPOCHS (cycle 1) / EPOCHS2 (cycle 2) / EPOCHS3 and
+# CIRCLE3_SHARDS / ROM3_SHARDS (cycle 3).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
@@ -18,6 +19,11 @@ CIRCLE_SHARDS=${CIRCLE_SHARDS:-24}
 C01_SHARDS=${C01_SHARDS:-10}
 EPOCHS=${EPOCHS:-20}
 EPOCHS2=${EPOCHS2:-15}
+EPOCHS3=${EPOCHS3:-34}
+CIRCLE3_SHARDS=${CIRCLE3_SHARDS:-128}
+ROM3_SHARDS=${ROM3_SHARDS:-64}
+CIRCLE3_WEIGHT=${CIRCLE3_WEIGHT:-15.0}
+ROM3_WEIGHT=${ROM3_WEIGHT:-3.0}
 render_s=0
 render() {  # simgen render, adding its wall time to render_s
   local t0; t0=$(date +%s)
@@ -58,7 +64,31 @@ RESUME=""
   --set "stages.0.unfrozen_epochs=$EPOCHS2" \
   --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.0}" \
   --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 2.0}" $RESUME
-"$BIN/pedrec" eval --checkpoint "$RUN2/last.pt" --data "$OUT/c01_val" --out "$RUN2/eval_c01" --flip-test \
+# Cycle 3: more and more varied training data (plazas with parked cars, poles, trees, bins and hydrants that
+# occlude people), and orientation learned relative to the viewing ray (orientation_frame: allocentric): a crop
+# cannot show where in the image it was cut, so camera-frame phi is off by the ray angle (up to 30 deg at a
+# wide-angle image's edge). At evaluation the prediction goes back to the camera frame through the predicted
+# hip pixel and the image's K (pedrec.eval.evaluate), as at inference time.
+PROPS_CIRCLE="{car: 4, pole: 6, bin: 3, tree: 4, hydrant: 2}"
+PROPS_ROM="{car: 2, pole: 3, bin: 2, tree: 2}"
+render --scenario circle --seed 105 --out "$OUT/circle3" --set shards="$CIRCLE3_SHARDS" \
+  --set "environment.props=$PROPS_CIRCLE"
+render --scenario rom --seed 104 --out "$OUT/rom3" --set shards="$ROM3_SHARDS" \
+  --set actors.clips="$ROM_CLIPS" --set "environment.props=$PROPS_ROM"
+for d in rom3 circle3; do "$BIN/simgen" validate "$OUT/$d"; done
+RUN3=${RUN}_c3
+RESUME=""
+[ -f "$RUN3/last.pt" ] && RESUME="--resume"
+# Source weights roughly follow the sets' sizes (thousands of person-frames); validation during training is
+# monitoring only (the reported numbers come from pedrec eval on the whole set with last.pt).
+"$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "out=$RUN3" --set "init_checkpoint=$RUN2/last.pt" \
+  --set "stages.0.unfrozen_epochs=$EPOCHS3" --set orientation_frame=allocentric --set data.val.0.max_samples=256 \
+  --set data.train.0.weight=1.2 --set data.train.1.weight=2.8 \
+  --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.2}" \
+  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 3.0}" \
+  --set "data.train.4={kind: pedrec, name: sim_rom3, path: ../$OUT/rom3, weight: $ROM3_WEIGHT}" \
+  --set "data.train.5={kind: pedrec, name: sim_circle3, path: ../$OUT/circle3, weight: $CIRCLE3_WEIGHT}" $RESUME
+"$BIN/pedrec" eval --checkpoint "$RUN3/last.pt" --data "$OUT/c01_val" --out "$RUN3/eval_c01" --flip-test \
   --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
-"$BIN/python" experiments/write_results.py --run "$RUN2" --also-trained "$RUN" --data "$OUT" \
+"$BIN/python" experiments/write_results.py --run "$RUN3" --also-trained "$RUN" --also-trained "$RUN2" --data "$OUT" \
   --render-seconds "$render_s" --out docs

@@ -11,6 +11,8 @@ import json
 import os
 from pathlib import Path
 
+import yaml
+
 #: The paper's SIM-trained numbers on SIM-C01 (../shared/reference/pedrec-reference.md).
 PAPER = {
     "body_phi_acc22_5": 0.787,
@@ -39,6 +41,13 @@ def _manifest(path: Path) -> dict:
             "scenario": m.get("scenario"), "gl_renderer": m["render"].get("renderer")}
 
 
+def _orientation_frame(run: Path) -> str:
+    cfg = run / "config.yaml"
+    if not cfg.is_file():
+        return "camera"
+    return str((yaml.safe_load(cfg.read_text()) or {}).get("orientation_frame", "camera"))
+
+
 def _table(rows: list[dict], key: str) -> list[str]:
     lines = [f"| {key} | n | body phi Acc(22.5) % | body phi Acc(45) % | body phi MAE | head phi Acc(22.5) % | "
              "head phi MAE | MPJPE mm | PCK@0.2 % |", "|---|---|---|---|---|---|---|---|---|"]
@@ -65,9 +74,10 @@ def main(argv: list[str] | None = None) -> int:
               for line in (run / "metrics.jsonl").read_text().splitlines() if line.strip()]
     if epochs:  # the run's own epoch timings (survive a resumed script)
         args.train_seconds = sum(float(e.get("seconds", 0.0)) for e in epochs)
+    frames = [_orientation_frame(run) for run in [*args.also_trained, args.run]]
     s2r_path = args.run / "eval_c01" / "sim2real.json"
     s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
-    names = ("rom", "circle", "rom2", "circle2", "c01_val")
+    names = ("rom", "circle", "rom2", "circle2", "rom3", "circle3", "c01_val")
     data = {name: _manifest(args.data / name) for name in names if (args.data / name).is_dir()}
     results = {k: metrics.get(k) for k in KEYS}
     results.update({
@@ -81,6 +91,7 @@ def main(argv: list[str] | None = None) -> int:
         "train_epochs": len(epochs),
         "train_samples": sum(int(e.get("samples", 0)) for e in epochs),
         "train_budget": "2 CPU cores (x86_64, shared), no GPU",
+        "cycle_orientation_frames": frames,
         "paper": PAPER,
         "tables": metrics.get("tables", {}),
     })
@@ -111,7 +122,8 @@ def main(argv: list[str] | None = None) -> int:
         f"cycle(s)) on "
         f"{r['train_budget']}; renderer: {next(iter(data.values()))['gl_renderer'] if data else '-'}.",
         "Model: PedRecNet with a ResNet-18 backbone, 128x96 input, bins cross-entropy orientation loss, bf16 "
-        f"(configs/sim_to_sim_cpu.yaml); flip test: {'on' if r['flip_test'] else 'off'}.",
+        f"(configs/sim_to_sim_cpu.yaml); flip test: {'on' if r['flip_test'] else 'off'}; orientation frame per "
+        f"cycle: {', '.join(frames)}.",
         "",
         "## SIM-C01-style validation, beside the paper",
         "",

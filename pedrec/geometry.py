@@ -140,12 +140,15 @@ def project(points_cam: np.ndarray, K: np.ndarray) -> np.ndarray:
 
 
 def unproject(pixels: np.ndarray, depth: np.ndarray, K: np.ndarray) -> np.ndarray:
-    """Pixels (..., 2) at camera-frame depth z (...) -> camera-frame points (..., 3)."""
+    """Pixels (..., 2) at camera-frame depth z (...) -> camera-frame points (..., 3).
+
+    K is one (3, 3) matrix or one per pixel (..., 3, 3).
+    """
     uv = np.asarray(pixels, dtype=np.float64)
     z = np.asarray(depth, dtype=np.float64)
     K = np.asarray(K, dtype=np.float64)
-    y = -(uv[..., 1] - K[1, 2]) * z / K[1, 1]
-    x = (uv[..., 0] - K[0, 2] + K[0, 1] * y / z) * z / K[0, 0]
+    y = -(uv[..., 1] - K[..., 1, 2]) * z / K[..., 1, 1]
+    x = (uv[..., 0] - K[..., 0, 2] + K[..., 0, 1] * y / z) * z / K[..., 0, 0]
     return np.stack([x, y, z], axis=-1)
 
 
@@ -176,6 +179,16 @@ def camera_to_allocentric_phi(phi: np.ndarray | float, position_cam: np.ndarray)
 def allocentric_to_camera_phi(phi_allo: np.ndarray | float, position_cam: np.ndarray) -> np.ndarray:
     """Inverse of :func:`camera_to_allocentric_phi`."""
     return wrap_degrees(np.asarray(phi_allo, dtype=np.float64) + (ray_azimuth(position_cam) - 90.0))
+
+
+def pixel_ray(pixels: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """A camera-frame point (depth 1) on the viewing ray through each pixel (..., 2); K (3, 3) or (..., 3, 3).
+
+    The ray through a person's hip pixel is the ray through the hip itself, so at inference time (no 3D
+    position) ``allocentric_to_camera_phi(phi, pixel_ray(hip_px, K))`` recovers camera-frame phi.
+    """
+    uv = np.asarray(pixels, dtype=np.float64)
+    return unproject(uv, np.ones(uv.shape[:-1]), K)
 
 
 # --- real-dataset label conventions -----------------------------------------------------------

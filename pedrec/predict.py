@@ -24,14 +24,17 @@ from typing import Any
 
 import numpy as np
 
-from pedrec.eval.decode import Predictions
+from pedrec.eval.decode import Predictions, allocentric_to_camera
 from pedrec.eval.inference import Predictor, predict_image_boxes
 from pedrec.eval.report import write_json
+from pedrec.geometry import intrinsics_from_fovy
 from pedrec.skeleton import JOINT_NAMES
 
 IMAGE_SUFFIXES: tuple[str, ...] = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
 VIDEO_SUFFIXES: tuple[str, ...] = (".mp4", ".avi", ".mov", ".mkv", ".webm")
 PERSON_CATEGORY = 1
+#: Vertical field of view assumed for an allocentric checkpoint's camera-frame phi when none is given.
+DEFAULT_FOVY_DEG = 55.0
 
 Detector = Callable[[np.ndarray], Any]
 
@@ -109,7 +112,8 @@ def load_boxes(path: str | os.PathLike) -> BoxTable:
                 key = str(entry["image_id"])
             elif "image" in entry:
                 key = str(entry["image"])
-                table.setdefault(Path(key).name, []).append(box)
+                if Path(key).name != key:  # also findable by file name alone
+                    table.setdefault(Path(key).name, []).append(box)
             else:
                 raise ValueError(f"{where} needs 'image_id' (COCO results) or 'image' (persons.json)")
             table.setdefault(key, []).append(box)
@@ -196,12 +200,16 @@ def run_predict(
     batch_size: int = 32,
     draw: bool = True,
     threshold: float = 0.5,
+    orientation_frame: str = "camera",
+    fovy_deg: float = DEFAULT_FOVY_DEG,
 ) -> dict[str, Any]:
     """Predict every person of an image, a folder of images or a video; returns the summary (also summary.json).
 
     Writes ``<stem>.json`` (+ ``<stem>.png`` annotated) per image, or ``<stem>.json`` with one entry per frame
     (+ ``<stem>_annotated.mp4``) for a video. persons_per_second counts crop + model time only;
-    wall_persons_per_second includes decoding, drawing and writing.
+    wall_persons_per_second includes decoding, drawing and writing. An allocentric checkpoint's phi is turned
+    into the camera frame through the predicted hip pixel and a centred pinhole with vertical field of view
+    `fovy_deg` (the camera's, when known).
     """
     from pedrec.draw import annotate_image, write_image
 
@@ -219,6 +227,9 @@ def run_predict(
         t0 = time.perf_counter()
         pred = predict_image_boxes(predictor, image, [b[:4] for b in bxs], flip_test, batch_size) if bxs else \
             Predictions.concatenate([])
+        if orientation_frame == "allocentric" and bxs:
+            h, w = image.shape[:2]
+            pred = allocentric_to_camera(pred, intrinsics_from_fovy(w, h, fovy_deg))
         model_seconds += time.perf_counter() - t0
         n_persons += len(bxs)
         return pred
@@ -276,6 +287,7 @@ def run_predict(
     wall = time.perf_counter() - t_start
     summary = {
         "input": str(src), "images": n_images, "persons": n_persons, "flip_test": bool(flip_test),
+        "orientation_frame": orientation_frame, "fovy_deg": fovy_deg if orientation_frame == "allocentric" else None,
         "model_seconds": model_seconds, "wall_seconds": wall,
         "persons_per_second": n_persons / model_seconds if model_seconds > 0 else None,
         "wall_persons_per_second": n_persons / wall if wall > 0 else None,

@@ -23,12 +23,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
     p.add_argument("--threshold", type=float, default=0.5, help="draw joints with visibility >= this (default 0.5)")
     p.add_argument("--no-draw", action="store_true", help="write JSON only")
+    p.add_argument("--fovy", type=float, default=None, metavar="DEG",
+                   help="the camera's vertical field of view; turns an allocentric checkpoint's phi into the camera "
+                        "frame (default 55)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from pedrec.eval.evaluate import orientation_frame_of
     from pedrec.eval.inference import load_predictor, set_threads
-    from pedrec.predict import load_boxes, load_detector, run_predict
+    from pedrec.predict import DEFAULT_FOVY_DEG, load_boxes, load_detector, run_predict
 
     if (args.boxes is None) == (args.detector is None):
         raise CliError("give exactly one of --boxes JSON or --detector MODULE:FUNCTION")
@@ -38,9 +42,13 @@ def run(args: argparse.Namespace) -> int:
         set_threads(args.threads)
     boxes = load_boxes(args.boxes) if args.boxes else None
     detector = load_detector(args.detector) if args.detector else None
-    predictor, _ = load_predictor(args.checkpoint, device=args.device, bf16=args.bf16)
+    if args.fovy is not None and not 1.0 <= args.fovy <= 179.0:
+        raise CliError(f"--fovy must be in [1, 179] degrees, got {args.fovy}")
+    predictor, extra = load_predictor(args.checkpoint, device=args.device, bf16=args.bf16)
     s = run_predict(predictor, args.input, args.out, boxes=boxes, detector=detector, flip_test=args.flip_test,
-                    batch_size=args.batch_size, draw=not args.no_draw, threshold=args.threshold)
+                    batch_size=args.batch_size, draw=not args.no_draw, threshold=args.threshold,
+                    orientation_frame=orientation_frame_of(extra),
+                    fovy_deg=DEFAULT_FOVY_DEG if args.fovy is None else args.fovy)
     pps = s["persons_per_second"]
     print(f"{s['persons']} persons in {s['images']} images: {pps or 0:.1f} persons/s (crop + model), "
           f"{s['wall_persons_per_second'] or 0:.1f} persons/s overall; wrote {args.out}")

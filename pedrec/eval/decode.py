@@ -17,8 +17,15 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from pedrec.codecs import decode_joints_2d, decode_joints_3d, decode_orientation
-from pedrec.geometry import flip_joint_flags, flip_joints_3d, flip_orientation, wrap_degrees
-from pedrec.skeleton import FLIP_PERMUTATION, NUM_JOINTS
+from pedrec.geometry import (
+    allocentric_to_camera_phi,
+    flip_joint_flags,
+    flip_joints_3d,
+    flip_orientation,
+    pixel_ray,
+    wrap_degrees,
+)
+from pedrec.skeleton import FLIP_PERMUTATION, NUM_JOINTS, ROOT_JOINT
 from pedrec.transforms.crops import invert_affine
 
 #: Raw output names a predictor returns (normalised units, see pedrec.nn.model.PedRecOutput).
@@ -134,3 +141,16 @@ def merge_flip(pred: Predictions, flipped: Predictions) -> Predictions:
         body=orient(pred.body, f.body),
         head=orient(pred.head, f.head),
     )
+
+
+def allocentric_to_camera(pred: Predictions, K: np.ndarray) -> Predictions:
+    """An allocentric model's predictions with body and head phi turned into the camera frame.
+
+    The viewing ray goes through each person's predicted hip pixel (full-image px) and the intrinsics K
+    ((3, 3), or (N, 3, 3) one per person): all an inference-time caller has.
+    """
+    rays = pixel_ray(pred.joints_2d[:, ROOT_JOINT], K)
+    body, head = pred.body.copy(), pred.head.copy()
+    body[:, 1] = allocentric_to_camera_phi(body[:, 1], rays)
+    head[:, 1] = allocentric_to_camera_phi(head[:, 1], rays)
+    return Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, body, head)

@@ -8,9 +8,11 @@ ground truth built from the samples (area = box w x h where no segment area exis
 
 Orientation frame: a checkpoint trained on allocentric (ray-relative) phi, flagged by
 ``extra["train_config"]["orientation_frame"] == "allocentric"`` (or ``extra["orientation_frame"]``), predicts
-allocentric phi; it is converted back to the camera frame with the GT hip position (sim, H36M) before scoring,
-and the allocentric scores are reported beside. Samples without a hip position keep the prediction as it is,
-as the trainer (pedrec.train.data.to_frame) keeps their camera-frame labels.
+allocentric phi; it is converted back to the camera frame before scoring, as it would be at inference time:
+through the viewing ray of the *predicted* hip pixel and the image's intrinsics K (pedrec.geometry.pixel_ray).
+Samples without K use the ray through the GT hip position; samples with neither keep the prediction as it is,
+as the trainer (pedrec.train.data.to_frame) keeps their camera-frame labels. The allocentric scores are
+reported beside.
 """
 
 from __future__ import annotations
@@ -28,8 +30,8 @@ from pedrec.eval.breakdown import action_breakdown, distance_breakdown
 from pedrec.eval.decode import Predictions
 from pedrec.eval.inference import Predictor, predict_samples
 from pedrec.eval.summary import metrics_dict, per_sample_errors
-from pedrec.geometry import allocentric_to_camera_phi, camera_to_allocentric_phi
-from pedrec.skeleton import NUM_JOINTS
+from pedrec.geometry import allocentric_to_camera_phi, camera_to_allocentric_phi, pixel_ray
+from pedrec.skeleton import NUM_JOINTS, ROOT_JOINT
 
 ORIENTATION_FRAMES: tuple[str, ...] = ("camera", "allocentric")
 
@@ -52,6 +54,7 @@ class GroundTruth:
     has_head_phi: np.ndarray
     position: np.ndarray  # (N, 3) GT hip position mm, camera frame (NaN where unknown)
     position_known: np.ndarray  # (N,) the GT hip position exists
+    K: np.ndarray  # (N, 3, 3) image intrinsics (NaN where unknown)
     bbox: np.ndarray
     actions: np.ndarray
     keys: np.ndarray
@@ -80,6 +83,7 @@ class _Collector:
         known = s.env_position is not None
         r["position"].append(np.asarray(s.env_position, np.float64) if known else np.full(3, np.nan))
         r["position_known"].append(known)
+        r["K"].append(np.asarray(s.K, np.float64) if getattr(s, "K", None) is not None else np.full((3, 3), np.nan))
         r["bbox"].append(np.asarray(s.bbox, np.float64))
         r["actions"].append(str(s.action))
         r["keys"].append(str(s.key))
@@ -93,7 +97,7 @@ class _Collector:
                 out[k] = np.asarray(v, dtype=str)
             elif not v:
                 shapes = {"joints_2d": (0, NUM_JOINTS, 2), "joints_3d": (0, NUM_JOINTS, 3), "body": (0, 2),
-                          "head": (0, 2), "position": (0, 3), "bbox": (0, 4)}
+                          "head": (0, 2), "position": (0, 3), "bbox": (0, 4), "K": (0, 3, 3)}
                 out[k] = np.zeros(shapes.get(k, (0, NUM_JOINTS) if "valid" in k or "visib" in k else (0,)))
             else:
                 out[k] = np.stack(v) if isinstance(v[0], np.ndarray) else np.asarray(v)
@@ -188,14 +192,27 @@ def coco_keypoints(pred: Predictions, rows: Sequence[int]) -> np.ndarray:
     return np.concatenate([pred.joints_2d[idx, :17], pred.visibility[idx, :17, None]], axis=-1)
 
 
-def _to_camera(pred: Predictions, gt: GroundTruth) -> tuple[Predictions, tuple[np.ndarray, np.ndarray]]:
-    """Allocentric phi predictions -> camera frame where the GT hip position is known."""
-    known = np.all(np.isfinite(gt.position), axis=1)
+def conversion_rays(pred: Predictions, gt: GroundTruth) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Viewing rays for allocentric -> camera phi: (N, 3) rays, has_K (N,), has_ray (N,).
+
+    Where K is known the ray goes through the predicted hip pixel (what inference has), else through the GT
+    hip position; rows with neither are NaN.
+    """
+    has_k = np.all(np.isfinite(gt.K.reshape(len(gt.K), -1)), axis=1) & np.all(
+        np.isfinite(pred.joints_2d[:, ROOT_JOINT]), axis=1)
+    rays = np.where(np.all(np.isfinite(gt.position), axis=1)[:, None], gt.position, np.nan)
+    if has_k.any():
+        rays[has_k] = pixel_ray(pred.joints_2d[has_k, ROOT_JOINT], gt.K[has_k])
+    return rays, has_k, np.all(np.isfinite(rays), axis=1)
+
+
+def _to_camera(pred: Predictions, gt: GroundTruth) -> tuple[Predictions, tuple[np.ndarray, np.ndarray], int]:
+    """Allocentric phi predictions -> camera frame (see :func:`conversion_rays`); also how many used K."""
+    rays, has_k, known = conversion_rays(pred, gt)
     out = Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, pred.body.copy(), pred.head.copy())
     for arr in (out.body, out.head):
-        conv = allocentric_to_camera_phi(arr[known, 1], gt.position[known])
-        arr[known, 1] = conv
-    return out, (pred.body[:, 1].copy(), pred.head[:, 1].copy())
+        arr[known, 1] = allocentric_to_camera_phi(arr[known, 1], rays[known])
+    return out, (pred.body[:, 1].copy(), pred.head[:, 1].copy()), int(has_k.sum())
 
 
 def score(
@@ -293,11 +310,13 @@ def evaluate_samples(
             bar.close()
     wall = time.perf_counter() - t0
     gt = collector.result()
-    allocentric = None
+    allocentric, rays_from_pixels = None, 0
     if orientation_frame == "allocentric":
-        pred, allocentric = _to_camera(pred, gt)
+        pred, allocentric, rays_from_pixels = _to_camera(pred, gt)
     metrics, tables = score(pred, gt, kind, coco_annotation_file, allocentric)
     metrics["orientation_frame"] = orientation_frame
+    if allocentric is not None:
+        metrics["allocentric_rays_from_predicted_hip"] = rays_from_pixels
     metrics["flip_test"] = bool(flip_test)
     info = {"kind": kind, "n": n, "wall_seconds": wall, "predict_seconds": predict_seconds,
             "persons_per_second": n / wall if wall > 0 else None}

@@ -114,3 +114,15 @@ def test_root_relative():
     r = g.root_relative(j)
     np.testing.assert_allclose(r[:, 17], 0)
     np.testing.assert_allclose(r[:, 0] - r[:, 5], j[:, 0] - j[:, 5])
+
+
+def test_pixel_ray_recovers_the_ray_of_the_projected_point():
+    K = np.stack([g.intrinsics_from_fovy(480, 360, 60.0), g.intrinsics(300.0, 310.0, 250.0, 170.0)])
+    points = np.array([[1800.0, -400.0, 6000.0], [-2500.0, 300.0, 9000.0]])
+    rays = g.pixel_ray(np.stack([g.project(p, k) for p, k in zip(points, K, strict=True)]), K)
+    np.testing.assert_allclose(rays, points / points[:, 2:], atol=1e-9)
+    # so converting through the hip pixel equals converting through the 3D hip
+    np.testing.assert_allclose(g.allocentric_to_camera_phi([200.0, 10.0], rays),
+                               g.allocentric_to_camera_phi([200.0, 10.0], points), atol=1e-9)
+    centre = g.pixel_ray(np.array([240.0, 180.0]), K[0])
+    assert g.ray_azimuth(centre) == pytest.approx(90.0)

@@ -174,3 +174,35 @@ def test_orientation_arrows_and_overlays():
                          CANONICAL_POSE_MM[None], np.array([[90.0, 0.0]]), np.array([[90.0, 270.0]]))
     assert out.shape == img.shape and img.max() == 0 and out.max() > 0
     assert (out[:, -100:] > 0).any()  # the 3D inset at the right edge
+
+
+def test_allocentric_checkpoint_phi_is_turned_into_the_camera_frame(tiny_checkpoint, tmp_path):
+    import torch
+
+    from pedrec.cli import main
+    from pedrec.geometry import angular_error, intrinsics_from_fovy, pixel_ray, ray_azimuth
+    from pedrec.nn import checkpoint
+    from pedrec.skeleton import ROOT_JOINT
+
+    model, _ = checkpoint.load(tiny_checkpoint)
+    allo = checkpoint.save(tmp_path / "allo.pt", model, model.config, {"orientation_frame": "allocentric"})
+    img = _image(tmp_path / "a.png")
+    boxes = tmp_path / "boxes.json"
+    boxes.write_text(json.dumps([{"image": "a.png", "bbox": [5, 10, 40, 90]},
+                                 {"image": "a.png", "bbox": [110, 15, 45, 95]}]))
+    torch.manual_seed(0)
+    for name, ckpt, extra in (("cam", tiny_checkpoint, []), ("allo", allo, ["--fovy", "70"])):
+        assert main(["predict", str(img), "--checkpoint", str(ckpt), "--boxes", str(boxes), "--out",
+                     str(tmp_path / name), "--no-draw", *extra]) == 0
+    cam = json.loads((tmp_path / "cam" / "a.json").read_text())["persons"]
+    assert len(cam) == 2  # a persons.json entry named by file name alone is not counted twice
+    conv = json.loads((tmp_path / "allo" / "a.json").read_text())["persons"]
+    K = intrinsics_from_fovy(160, 120, 70.0)
+    for c, a in zip(cam, conv, strict=True):
+        shift = ray_azimuth(pixel_ray(np.asarray(c["joints_2d"])[ROOT_JOINT, :2], K)) - 90.0
+        assert abs(shift) > 3.0  # both persons are well off the image centre
+        for part in ("body", "head"):
+            assert angular_error(a[part]["phi"], c[part]["phi"] + shift) < 0.02  # JSON keeps 0.01 px
+            assert a[part]["theta"] == c[part]["theta"]
+    summary = json.loads((tmp_path / "allo" / "summary.json").read_text())
+    assert summary["orientation_frame"] == "allocentric" and summary["fovy_deg"] == 70.0

@@ -175,6 +175,14 @@ def test_allocentric_checkpoint_is_converted_to_camera_frame(sim_dir):
                          progress=False)
     assert r.metrics["body_phi_mae"] < 1e-3 and r.metrics["head_phi_acc5"] == 1.0
     assert r.metrics["allocentric_body_phi_mae"] < 1e-3 and r.metrics["allocentric_head_phi_n"] == 6
+    # The ray comes from the predicted hip pixel and K (what inference has), not from the GT 3D position:
+    # a 2D prediction shifted sideways turns the converted phi by the ray's change, while the raw
+    # allocentric output still scores perfectly.
+    assert r.metrics["allocentric_rays_from_predicted_hip"] == 6
+    shifted = evaluate_samples(ShiftedOracle(samples, allocentric=True), samples, "pedrec",
+                               orientation_frame="allocentric", progress=False)
+    assert shifted.metrics["allocentric_body_phi_mae"] < 1e-3
+    assert 0.05 < shifted.metrics["body_phi_mae"] < 10.0
     # Read as camera-frame angles, the same allocentric outputs are wrong for off-centre persons.
     wrong = evaluate_samples(Oracle(samples, allocentric=True), samples, "pedrec", progress=False)
     assert wrong.metrics["body_phi_mae"] > 1.0
