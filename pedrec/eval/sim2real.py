@@ -4,7 +4,9 @@ Real 2D numbers (``real_2d_ap``, ``real_pck02``) pool the persons with COCO-17 k
 ``coco_sample/test_coco.json`` (COCO areas) and ``real_persons/persons.json`` (box areas, since that file has
 no segment area) into one COCO ground truth: OKS AP through pycocotools on ground-truth boxes and PCK@0.2
 (torso-normalised). The contact sheet shows every real person (104) with the predicted body (yellow) and
-head (magenta) phi arrow, drawn as in :mod:`pedrec.draw`.
+head (magenta) phi arrow, drawn as in :mod:`pedrec.draw`. The arrows are the network's own phi: for an
+allocentric checkpoint that is the angle relative to the crop's viewing ray, which is what a crop shows (these
+photos have no intrinsics to go back to the camera frame with).
 """
 
 from __future__ import annotations
