@@ -90,5 +90,12 @@ RESUME=""
   --set "data.train.5={kind: pedrec, name: sim_circle3, path: ../$OUT/circle3, weight: $CIRCLE3_WEIGHT}" $RESUME
 "$BIN/pedrec" eval --checkpoint "$RUN3/last.pt" --data "$OUT/c01_val" --out "$RUN3/eval_c01" --flip-test \
   --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
+# The same validation scenes at the paper's 1080 rows (it rendered 1920x1080): people three times as tall in
+# pixels. Same seed and settings otherwise, so the same scenes, people and poses.
+render --scenario c01 --seed 200 --out "$OUT/c01_val_1080" --set shards="$C01_SHARDS" \
+  --set actors.clips="$C01_CLIPS" --set actors.clip_share=0.3 --set render.width=1440 --set render.height=1080
+"$BIN/simgen" validate "$OUT/c01_val_1080"
+"$BIN/pedrec" eval --checkpoint "$RUN3/last.pt" --data "$OUT/c01_val_1080" --out "$RUN3/eval_c01_1080" \
+  --flip-test --bf16
 "$BIN/python" experiments/write_results.py --run "$RUN3" --also-trained "$RUN" --also-trained "$RUN2" --data "$OUT" \
   --render-seconds "$render_s" --out docs

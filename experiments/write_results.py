@@ -38,7 +38,14 @@ def _num(v: float | None, fmt: str = "{:.1f}") -> str:
 def _manifest(path: Path) -> dict:
     m = json.loads((path / "manifest.json").read_text())
     return {"frames": m["totals"]["frames"], "person_frames": m["totals"]["records"], "seed": m["seeds"]["seed"],
-            "scenario": m.get("scenario"), "gl_renderer": m["render"].get("renderer")}
+            "scenario": m.get("scenario"), "gl_renderer": m["render"].get("renderer"),
+            "width": m["render"].get("width"), "height": m["render"].get("height")}
+
+
+def _row(label: str, m: dict) -> str:
+    return (f"| {label} | {_pct(m.get('body_phi_acc22_5'))} | {_pct(m.get('body_phi_acc45'))} | "
+            f"{_num(m.get('body_phi_mae'))} | {_pct(m.get('head_phi_acc22_5'))} | {_pct(m.get('head_phi_acc45'))} | "
+            f"{_num(m.get('head_phi_mae'))} | {_num(m.get('mpjpe_mm'))} |")
 
 
 def _orientation_frame(run: Path) -> str:
@@ -70,6 +77,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     metrics = json.loads((args.run / "eval_c01" / "metrics.json").read_text())
+    hd_path = args.run / "eval_c01_1080" / "metrics.json"  # the same validation scenes rendered at 1080 rows
+    hd = json.loads(hd_path.read_text()) if hd_path.is_file() else None
     epochs = [json.loads(line) for run in [*args.also_trained, args.run]
               for line in (run / "metrics.jsonl").read_text().splitlines() if line.strip()]
     if epochs:  # the run's own epoch timings (survive a resumed script)
@@ -77,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     frames = [_orientation_frame(run) for run in [*args.also_trained, args.run]]
     s2r_path = args.run / "eval_c01" / "sim2real.json"
     s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
-    names = ("rom", "circle", "rom2", "circle2", "rom3", "circle3", "c01_val")
+    names = ("rom", "circle", "rom2", "circle2", "rom3", "circle3", "c01_val", "c01_val_1080")
     data = {name: _manifest(args.data / name) for name in names if (args.data / name).is_dir()}
     results = {k: metrics.get(k) for k in KEYS}
     results.update({
@@ -95,6 +104,9 @@ def main(argv: list[str] | None = None) -> int:
         "paper": PAPER,
         "tables": metrics.get("tables", {}),
     })
+    if hd is not None:
+        results["validation_1080"] = {**{k: hd.get(k) for k in KEYS}, "validation_n": hd.get("n"),
+                                      "tables": hd.get("tables", {})}
     args.out.mkdir(parents=True, exist_ok=True)
     tmp = args.out / f"results.json.tmp{os.getpid()}"
     tmp.write_text(json.dumps(results, indent=2) + "\n")
@@ -110,11 +122,12 @@ def main(argv: list[str] | None = None) -> int:
         "",
         "## Data",
         "",
-        "| set | scenario | seed | frames | person-frames |",
-        "|---|---|---|---|---|",
+        "| set | scenario | seed | size | frames | person-frames |",
+        "|---|---|---|---|---|---|",
     ]
     for name, d in data.items():
-        lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['frames']} | {d['person_frames']} |")
+        lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['width']}x{d['height']} | {d['frames']} | "
+                     f"{d['person_frames']} |")
     lines += [
         "",
         f"Rendering took {args.render_seconds / 60:.1f} min and training {args.train_seconds / 60:.1f} min "
@@ -133,9 +146,8 @@ def main(argv: list[str] | None = None) -> int:
         f"| paper (SIM-trained, SIM-C01 val; MPJPE: released model) | {_pct(PAPER['body_phi_acc22_5'])} | "
         f"{_pct(PAPER['body_phi_acc45'])} | {PAPER['body_phi_mae']} | {_pct(PAPER['head_phi_acc22_5'])} | "
         f"{_pct(PAPER['head_phi_acc45'])} | {PAPER['head_phi_mae']} | {PAPER['mpjpe_mm']} |",
-        f"| ours (n = {r['validation_n']}) | {_pct(r['body_phi_acc22_5'])} | {_pct(r['body_phi_acc45'])} | "
-        f"{_num(r['body_phi_mae'])} | {_pct(r['head_phi_acc22_5'])} | {_pct(r['head_phi_acc45'])} | "
-        f"{_num(r['head_phi_mae'])} | {_num(r['mpjpe_mm'])} |",
+        _row(f"ours, {data.get('c01_val', {}).get('height', 360)} rows (n = {r['validation_n']})", r),
+        *([_row(f"ours, the same scenes at 1440x1080 (n = {hd.get('n')})", hd)] if hd is not None else []),
         "",
         f"P-MPJPE {_num(r['pmpjpe_mm'])} mm; body theta MAE {_num(r['body_theta_mae'])} deg, head theta MAE "
         f"{_num(r['head_theta_mae'])} deg; PCK@0.2 {_pct(r['pck_0_2'])} %; visibility accuracy "
@@ -149,6 +161,15 @@ def main(argv: list[str] | None = None) -> int:
         "",
         *_table(r["tables"].get("action", []), "action"),
         "",
+        *([
+            "### The same validation scenes at 1440x1080, per distance band",
+            "",
+            "The paper rendered at 1920x1080; with 1080 rows a person is three times as tall in pixels as at 360 "
+            "rows (same field of view), as in the paper's data. Same seed, so the same scenes, people and poses.",
+            "",
+            *_table(hd.get("tables", {}).get("distance", []), "distance"),
+            "",
+        ] if hd is not None else []),
         "## Sim-to-real (2D pose on real photographs)",
         "",
         "The model trained on simulation only, on the real persons with COCO-17 keypoints in ../shared/data "
