@@ -2,7 +2,7 @@
 
 Reads a `pedrec eval` predictions.npz of sim data (GT hip positions known) and prints JSON: the correlation of
 the signed camera-frame phi error with the ray azimuth through the hip, and the median error as scored and
-after reading the predictions as ray-relative (allocentric) angles.
+after reading the predictions as ray-relative (allocentric) angles (turned back through the GT hip).
     python experiments/ray_error.py runs/sim_to_sim_cpu_c2/eval_c01/predictions.npz
 """
 
@@ -35,7 +35,12 @@ def main(argv: list[str] | None = None) -> int:
         "median_error_read_as_allocentric_deg": round(float(np.median(as_allo)), 1),
         "acc22_5": round(float(np.mean(np.abs(signed) < 22.5)), 4),
         "acc22_5_read_as_allocentric": round(float(np.mean(as_allo < 22.5)), 4),
+        "acc45_read_as_allocentric": round(float(np.mean(as_allo < 45.0)), 4),
+        "mae_read_as_allocentric": round(float(np.mean(as_allo)), 2),
     }
+    hk = d["gt_has_head_phi"] & d["gt_position_known"]
+    head = angular_error(allocentric_to_camera_phi(d["pred_head"][hk, 1], d["gt_position"][hk]), d["gt_head"][hk, 1])
+    out["head_acc22_5_read_as_allocentric"] = round(float(np.mean(head < 22.5)), 4)
     print(json.dumps(out, indent=2))
     return 0
 

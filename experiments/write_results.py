@@ -165,7 +165,8 @@ def main(argv: list[str] | None = None) -> int:
             "### The same validation scenes at 1440x1080, per distance band",
             "",
             "The paper rendered at 1920x1080; with 1080 rows a person is three times as tall in pixels as at 360 "
-            "rows (same field of view), as in the paper's data. Same seed, so the same scenes, people and poses.",
+            "rows (same field of view), as in the paper's data. Same seed, so the same scenes, people and poses; more "
+            "of the far people pass the minimum-size filter at 1080 rows, hence the larger n.",
             "",
             *_table(hd.get("tables", {}).get("distance", []), "distance"),
             "",
