@@ -106,6 +106,8 @@ def _motion_clip(
         path = clips[int(rng.integers(0, len(clips)))]
         return load_clip(str(path), cfg.fps), "mocap"
     name = names[int(rng.integers(0, len(names)))]
+    if name == "trip_fall":  # a walk that the caller turns into a fall (_trip_and_fall)
+        return _procedural("walk", cfg, rng), "trip_fall"
     clip = _procedural(name, cfg, rng, **params.get(name, {}))
     return clip, _action_of(clip, name)
 
@@ -259,11 +261,16 @@ def plan_rom(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> Ep
     for k in range(n):
         body, bseed, app, aseed = _body(cfg, rng)
         clip, action = _motion_clip(cfg, rng, cfg.actors.motions, clips)
-        qpos = _recentre(_trajectory(cfg, rng, clip, body, bool(rng.random() < cfg.actors.look_around_share)))
+        if action == "trip_fall":
+            qpos, labels = _trip_and_fall(cfg, rng, clip, body)
+            qpos = _recentre(qpos)
+        else:
+            qpos = _recentre(_trajectory(cfg, rng, clip, body, bool(rng.random() < cfg.actors.look_around_share)))
+            labels = [action] * cfg.frames_per_episode
         offset = np.array([k * cfg.actors.spacing_m * 1.5, float(rng.uniform(-0.5, 0.5)), 0.0])
         qpos = place(qpos, float(rng.uniform(0, 360)), offset)
         positions.append(offset)
-        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, [action] * cfg.frames_per_episode, bseed, aseed))
+        actors.append(ActorPlan(f"p{k}/", k, body, app, qpos, labels, bseed, aseed))
     centre = np.mean(positions, axis=0)
     env = sample_environment(
         rng,

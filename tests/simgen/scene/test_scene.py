@@ -107,3 +107,16 @@ def test_retarget_frames_accepts_repeated_frames_of_short_clips():
     assert q.shape == (len(frames), 47)
     last = np.flatnonzero(frames == n - 1)
     assert len(last) > 1 and all(np.array_equal(q[last[0]], q[i]) for i in last)
+
+
+def test_rom_plans_falls_seen_from_all_around():
+    cfg = load_scenario("rom", ["actors.motions=[trip_fall]", "frames_per_episode=12", "frame_stride=4"])
+    plan = plan_episode(cfg, 3, 0, 0)
+    (actor,) = plan.actors
+    assert actor.actions[0] == "walk" and actor.actions[-1] == "trip_fall" and len(actor.qpos) == 12
+    assert actor.qpos[-1, 2] < 0.5 * actor.qpos[0, 2], "the pelvis ends near the ground"
+    # the orbit cameras follow the falling hip
+    for cam, q in zip(plan.cameras, actor.qpos, strict=True):
+        assert np.linalg.norm(cam.position[:2] - q[:2]) <= cfg.camera.distance_m[1] + 1e-6
+    again = plan_episode(cfg, 3, 0, 0)
+    np.testing.assert_array_equal(again.actors[0].qpos, actor.qpos)
