@@ -6,7 +6,7 @@
 #   bash experiments/sim_to_sim.sh            (about 2 h 30 min on 2 CPU cores)
 # On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
 # Scale with ROM_SHARDS / CIRCLE_SHARDS / C01_SHARDS / EPOCHS (cycle 1) / EPOCHS2 (cycle 2) / EPOCHS3 and
-# CIRCLE3_SHARDS / ROM3_SHARDS (cycle 3).
+# CIRCLE3_SHARDS / ROM3_SHARDS (cycle 3) / EPOCHS4 and ROM4_SHARDS (cycle 4).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
@@ -24,6 +24,8 @@ CIRCLE3_SHARDS=${CIRCLE3_SHARDS:-128}
 ROM3_SHARDS=${ROM3_SHARDS:-64}
 CIRCLE3_WEIGHT=${CIRCLE3_WEIGHT:-15.0}
 ROM3_WEIGHT=${ROM3_WEIGHT:-3.0}
+EPOCHS4=${EPOCHS4:-8}
+ROM4_SHARDS=${ROM4_SHARDS:-32}
 render_s=0
 render() {  # simgen render, adding its wall time to render_s
   local t0; t0=$(date +%s)
@@ -90,12 +92,33 @@ RESUME=""
   --set "data.train.5={kind: pedrec, name: sim_circle3, path: ../$OUT/circle3, weight: $CIRCLE3_WEIGHT}" $RESUME
 "$BIN/pedrec" eval --checkpoint "$RUN3/last.pt" --data "$OUT/c01_val" --out "$RUN3/eval_c01" --flip-test \
   --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
+
+# Cycle 4, a short one with the rest of the 2 h budget: SIM-ROM falls (trip_fall seen from all around; the
+# validation's falls are other seeds and bodies), since falls scored worst after cycle 3.
+render --scenario rom --seed 106 --out "$OUT/rom4_falls" --set shards="$ROM4_SHARDS" \
+  --set "actors.motions=[trip_fall]" --set "environment.props=$PROPS_ROM"
+"$BIN/simgen" validate "$OUT/rom4_falls"
+RUN4=${RUN}_c4
+RESUME=""
+[ -f "$RUN4/last.pt" ] && RESUME="--resume"
+"$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "out=$RUN4" --set "init_checkpoint=$RUN3/last.pt" \
+  --set "stages.0.unfrozen_epochs=$EPOCHS4" --set stages.0.backbone_lr=0.001 --set stages.0.unfrozen_lr=0.001 \
+  --set orientation_frame=allocentric --set data.val.0.max_samples=256 \
+  --set data.train.0.weight=1.2 --set data.train.1.weight=2.8 \
+  --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.2}" \
+  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 3.0}" \
+  --set "data.train.4={kind: pedrec, name: sim_rom3, path: ../$OUT/rom3, weight: $ROM3_WEIGHT}" \
+  --set "data.train.5={kind: pedrec, name: sim_circle3, path: ../$OUT/circle3, weight: $CIRCLE3_WEIGHT}" \
+  --set "data.train.6={kind: pedrec, name: sim_rom4_falls, path: ../$OUT/rom4_falls, weight: 3.0}" $RESUME
+"$BIN/pedrec" eval --checkpoint "$RUN4/last.pt" --data "$OUT/c01_val" --out "$RUN4/eval_c01" --flip-test \
+  --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
 # The same validation scenes at the paper's 1080 rows (it rendered 1920x1080): people three times as tall in
 # pixels. Same seed and settings otherwise, so the same scenes, people and poses.
 render --scenario c01 --seed 200 --out "$OUT/c01_val_1080" --set shards="$C01_SHARDS" \
   --set actors.clips="$C01_CLIPS" --set actors.clip_share=0.3 --set render.width=1440 --set render.height=1080
 "$BIN/simgen" validate "$OUT/c01_val_1080"
-"$BIN/pedrec" eval --checkpoint "$RUN3/last.pt" --data "$OUT/c01_val_1080" --out "$RUN3/eval_c01_1080" \
+"$BIN/pedrec" eval --checkpoint "$RUN4/last.pt" --data "$OUT/c01_val_1080" --out "$RUN4/eval_c01_1080" \
   --flip-test --bf16
-"$BIN/python" experiments/write_results.py --run "$RUN3" --also-trained "$RUN" --also-trained "$RUN2" --data "$OUT" \
+"$BIN/python" experiments/write_results.py --run "$RUN4" --also-trained "$RUN" --also-trained "$RUN2" \
+  --also-trained "$RUN3" --data "$OUT" \
   --render-seconds "$render_s" --out docs

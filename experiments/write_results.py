@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     frames = [_orientation_frame(run) for run in [*args.also_trained, args.run]]
     s2r_path = args.run / "eval_c01" / "sim2real.json"
     s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
-    names = ("rom", "circle", "rom2", "circle2", "rom3", "circle3", "c01_val", "c01_val_1080")
+    names = ("rom", "circle", "rom2", "circle2", "rom3", "circle3", "rom4_falls", "c01_val", "c01_val_1080")
     data = {name: _manifest(args.data / name) for name in names if (args.data / name).is_dir()}
     results = {k: metrics.get(k) for k in KEYS}
     results.update({
