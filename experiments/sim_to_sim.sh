@@ -5,8 +5,7 @@
 # Every step resumes: run it again after an interruption.
 #   bash experiments/sim_to_sim.sh            (about 2 h 30 min on 2 CPU cores)
 # On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
-# Scale with ROM_SHARDS / CIRCLE_SHARDS / C01_SHARDS / EPOCHS (cycle 1) / EPOCHS2 (cycle 2) / EPOCHS3 and
-# CIRCLE3_SHARDS / ROM3_SHARDS (cycle 3) / EPOCHS4 and ROM4_SHARDS (cycle 4).
+# Scale with EPOCHS (cycle 1) / EPOCHS2 / EPOCHS3 / EPOCHS4 and the *_SHARDS of experiments/sets.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
@@ -14,40 +13,19 @@ export MUJOCO_GL=${MUJOCO_GL:-egl}
 OUT=out/exp
 RUN=runs/sim_to_sim_cpu
 SHARED=${SHARED:-../shared/data}
-ROM_SHARDS=${ROM_SHARDS:-24}
-CIRCLE_SHARDS=${CIRCLE_SHARDS:-24}
-C01_SHARDS=${C01_SHARDS:-10}
 EPOCHS=${EPOCHS:-20}
 EPOCHS2=${EPOCHS2:-15}
 EPOCHS3=${EPOCHS3:-34}
-CIRCLE3_SHARDS=${CIRCLE3_SHARDS:-128}
-ROM3_SHARDS=${ROM3_SHARDS:-64}
 CIRCLE3_WEIGHT=${CIRCLE3_WEIGHT:-15.0}
 ROM3_WEIGHT=${ROM3_WEIGHT:-3.0}
 EPOCHS4=${EPOCHS4:-8}
-ROM4_SHARDS=${ROM4_SHARDS:-32}
-render_s=0
-render() {  # simgen render, adding its wall time to render_s
-  local t0; t0=$(date +%s)
-  "$BIN/simgen" render "$@" --quiet
-  render_s=$((render_s + $(date +%s) - t0))
-}
 mkdir -p "$OUT" docs
+# shellcheck source=experiments/sets.sh
+source experiments/sets.sh
 
-# Training data: built-in procedural motions (+ the SNU-rig CMU clips for ROM when ../shared is there),
-# bodies and appearances from seeds 0..100000.
-ROM_CLIPS="[]"
-[ -d "$SHARED/cmu_mocap/snu_30fps_19joint" ] && ROM_CLIPS="[$SHARED/cmu_mocap/snu_30fps_19joint]"
-render --scenario rom --seed 100 --out "$OUT/rom" --set shards="$ROM_SHARDS" \
-  --set actors.clips="$ROM_CLIPS"
-render --scenario circle --seed 101 --out "$OUT/circle" --set shards="$CIRCLE_SHARDS"
-# Validation: a street scene, other seeds, bodies/appearances from 200000..300000, other clips
-# (the MotionBuilder- and DAZ-rig CMU clips when available).
-C01_CLIPS="[]"
-[ -d "$SHARED/cmu_mocap/mb_friendly" ] && C01_CLIPS="[$SHARED/cmu_mocap/mb_friendly, $SHARED/cmu_mocap/daz_friendly]"
-render --scenario c01 --seed 200 --out "$OUT/c01_val" --set shards="$C01_SHARDS" \
-  --set actors.clips="$C01_CLIPS" --set actors.clip_share=0.3
-for d in rom circle c01_val; do "$BIN/simgen" validate "$OUT/$d"; done
+set_rom
+set_circle
+set_c01_val
 "$BIN/simgen" stats "$OUT/rom" "$OUT/circle" "$OUT/c01_val" --out "$OUT/stats" >/dev/null
 
 RESUME=""
@@ -55,10 +33,8 @@ RESUME=""
 "$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "stages.0.unfrozen_epochs=$EPOCHS" $RESUME
 
 # Cycle 2 (the paper repeats its 1cycle schedule): twice the training data, from cycle 1's weights.
-render --scenario rom --seed 102 --out "$OUT/rom2" --set shards="$ROM_SHARDS" \
-  --set actors.clips="$ROM_CLIPS"
-render --scenario circle --seed 103 --out "$OUT/circle2" --set shards="$CIRCLE_SHARDS"
-for d in rom2 circle2; do "$BIN/simgen" validate "$OUT/$d"; done
+set_rom2
+set_circle2
 RUN2=${RUN}_c2
 RESUME=""
 [ -f "$RUN2/last.pt" ] && RESUME="--resume"
@@ -71,13 +47,8 @@ RESUME=""
 # cannot show where in the image it was cut, so camera-frame phi is off by the ray angle (up to 30 deg at a
 # wide-angle image's edge). At evaluation the prediction goes back to the camera frame through the predicted
 # hip pixel and the image's K (pedrec.eval.evaluate), as at inference time.
-PROPS_CIRCLE="{car: 4, pole: 6, bin: 3, tree: 4, hydrant: 2}"
-PROPS_ROM="{car: 2, pole: 3, bin: 2, tree: 2}"
-render --scenario circle --seed 105 --out "$OUT/circle3" --set shards="$CIRCLE3_SHARDS" \
-  --set "environment.props=$PROPS_CIRCLE"
-render --scenario rom --seed 104 --out "$OUT/rom3" --set shards="$ROM3_SHARDS" \
-  --set actors.clips="$ROM_CLIPS" --set "environment.props=$PROPS_ROM"
-for d in rom3 circle3; do "$BIN/simgen" validate "$OUT/$d"; done
+set_circle3
+set_rom3
 RUN3=${RUN}_c3
 RESUME=""
 [ -f "$RUN3/last.pt" ] && RESUME="--resume"
@@ -95,9 +66,7 @@ RESUME=""
 
 # Cycle 4, a short one with the rest of the 2 h budget: SIM-ROM falls (trip_fall seen from all around; the
 # validation's falls are other seeds and bodies), since falls scored worst after cycle 3.
-render --scenario rom --seed 106 --out "$OUT/rom4_falls" --set shards="$ROM4_SHARDS" \
-  --set "actors.motions=[trip_fall]" --set "environment.props=$PROPS_ROM"
-"$BIN/simgen" validate "$OUT/rom4_falls"
+set_rom4_falls
 RUN4=${RUN}_c4
 RESUME=""
 [ -f "$RUN4/last.pt" ] && RESUME="--resume"
@@ -114,9 +83,7 @@ RESUME=""
   --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
 # The same validation scenes at the paper's 1080 rows (it rendered 1920x1080): people three times as tall in
 # pixels. Same seed and settings otherwise, so the same scenes, people and poses.
-render --scenario c01 --seed 200 --out "$OUT/c01_val_1080" --set shards="$C01_SHARDS" \
-  --set actors.clips="$C01_CLIPS" --set actors.clip_share=0.3 --set render.width=1440 --set render.height=1080
-"$BIN/simgen" validate "$OUT/c01_val_1080"
+set_c01_val_1080
 "$BIN/pedrec" eval --checkpoint "$RUN4/last.pt" --data "$OUT/c01_val_1080" --out "$RUN4/eval_c01_1080" \
   --flip-test --bf16
 "$BIN/python" experiments/write_results.py --run "$RUN4" --also-trained "$RUN" --also-trained "$RUN2" \

@@ -48,6 +48,16 @@ def _row(label: str, m: dict) -> str:
             f"{_num(m.get('head_phi_mae'))} | {_num(m.get('mpjpe_mm'))} |")
 
 
+def _config_name(run: Path) -> str:
+    return str((yaml.safe_load((run / "config.yaml").read_text()) or {}).get("name", "sim_to_sim_cpu"))
+
+
+def _train_sets(run: Path) -> list[str]:
+    """Folder names of the training sets in a run's config.yaml."""
+    cfg = yaml.safe_load((run / "config.yaml").read_text()) or {}
+    return [Path(d["path"]).name for d in cfg.get("data", {}).get("train", [])]
+
+
 def _orientation_frame(run: Path) -> str:
     cfg = run / "config.yaml"
     if not cfg.is_file():
@@ -74,6 +84,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--render-seconds", type=float, default=0.0)
     ap.add_argument("--train-seconds", type=float, default=0.0)
     ap.add_argument("--out", type=Path, default=Path("docs"))
+    ap.add_argument("--notes", type=Path, default=Path(__file__).with_name("results_notes.md"),
+                    help="Markdown appended to results.md (the run's assessment; skipped when missing)")
+    ap.add_argument("--script", default="experiments/sim_to_sim.sh", help="the script that produced the run")
     args = ap.parse_args(argv)
 
     metrics = json.loads((args.run / "eval_c01" / "metrics.json").read_text())
@@ -86,7 +99,9 @@ def main(argv: list[str] | None = None) -> int:
     frames = [_orientation_frame(run) for run in [*args.also_trained, args.run]]
     s2r_path = args.run / "eval_c01" / "sim2real.json"
     s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
-    names = ("rom", "circle", "rom2", "circle2", "rom3", "circle3", "rom4_falls", "c01_val", "c01_val_1080")
+    runs = [*args.also_trained, args.run]
+    names = list(dict.fromkeys(n for run in runs for n in _train_sets(run)))  # in order, once each
+    names += ["c01_val"] + (["c01_val_1080"] if hd is not None else [])
     data = {name: _manifest(args.data / name) for name in names if (args.data / name).is_dir()}
     results = {k: metrics.get(k) for k in KEYS}
     results.update({
@@ -116,8 +131,8 @@ def main(argv: list[str] | None = None) -> int:
     lines = [
         "# Results: sim-to-sim and sim-to-real",
         "",
-        "Produced by `bash experiments/sim_to_sim.sh` (renders, trains, evaluates and writes this page and",
-        "`docs/results.json`). Training data: SIM-ROM and SIM-Circle renders; validation: a SIM-C01-style street set",
+        f"Produced by `bash {args.script}` (renders, trains, evaluates and writes this page and",
+        "`results.json`). Training data: SIM-ROM and SIM-Circle renders; validation: a SIM-C01-style street set",
         "rendered with other seeds, other body and appearance seed ranges and other motion clips.",
         "",
         "## Data",
@@ -135,8 +150,8 @@ def main(argv: list[str] | None = None) -> int:
         f"cycle(s)) on "
         f"{r['train_budget']}; renderer: {next(iter(data.values()))['gl_renderer'] if data else '-'}.",
         "Model: PedRecNet with a ResNet-18 backbone, 128x96 input, bins cross-entropy orientation loss, bf16 "
-        f"(configs/sim_to_sim_cpu.yaml); flip test: {'on' if r['flip_test'] else 'off'}; orientation frame per "
-        f"cycle: {', '.join(frames)}.",
+        f"(configs/{_config_name(args.run)}.yaml); flip test: {'on' if r['flip_test'] else 'off'}; "
+        f"orientation frame per cycle: {', '.join(frames)}.",
         "",
         "## SIM-C01-style validation, beside the paper",
         "",
@@ -198,7 +213,7 @@ def main(argv: list[str] | None = None) -> int:
         cv2.imwrite(str(args.out / "images" / "real_persons_orientation.jpg"), small, [cv2.IMWRITE_JPEG_QUALITY, 80])
         lines.append("")
         lines.append("![orientation arrows on real persons](images/real_persons_orientation.jpg)")
-    notes = Path(__file__).with_name("results_notes.md")
+    notes = args.notes
     if notes.is_file():  # the run's assessment, kept beside the script so a rerun keeps it
         lines += ["", notes.read_text().rstrip()]
     (args.out / "results.md").write_text("\n".join(lines) + "\n")

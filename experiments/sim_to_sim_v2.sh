@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The sim-to-sim experiment's second recipe: everything the first run (experiments/sim_to_sim.sh, four 1cycle
+# cycles, docs/results.md) learned, from the first epoch: ray-relative orientation labels, occluder-rich plazas,
+# SIM-ROM falls and CMU clips, all training sets in one 1cycle schedule (configs/sim_to_sim_v2_cpu.yaml).
+# Same validation sets, model and 2 h CPU budget. Writes docs/v2/results.md + results.json.
+# Every step resumes: run it again after an interruption (a killed epoch is redone and not counted).
+#   bash experiments/sim_to_sim_v2.sh          (about 2 h 30 min on 2 CPU cores)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${BIN:-.venv/bin}
+export MUJOCO_GL=${MUJOCO_GL:-egl}
+OUT=out/exp
+RUN=runs/sim_to_sim_v2_cpu
+SHARED=${SHARED:-../shared/data}
+mkdir -p "$OUT" docs/v2
+# shellcheck source=experiments/sets.sh
+source experiments/sets.sh
+
+for s in rom circle rom2 circle2 circle3 rom3 rom4_falls circle5 rom5 c01_val c01_val_1080; do "set_$s"; done
+
+RESUME=""
+[ -f "$RUN/last.pt" ] && RESUME="--resume"
+"$BIN/pedrec" train --config configs/sim_to_sim_v2_cpu.yaml $RESUME
+"$BIN/pedrec" eval --checkpoint "$RUN/last.pt" --data "$OUT/c01_val" --out "$RUN/eval_c01" --flip-test \
+  --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
+"$BIN/pedrec" eval --checkpoint "$RUN/last.pt" --data "$OUT/c01_val_1080" --out "$RUN/eval_c01_1080" \
+  --flip-test --bf16
+"$BIN/python" experiments/write_results.py --run "$RUN" --data "$OUT" --render-seconds "$render_s" --out docs/v2 \
+  --notes experiments/results_notes_v2.md --script experiments/sim_to_sim_v2.sh
