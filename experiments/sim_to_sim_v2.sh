@@ -5,6 +5,7 @@
 # Same validation sets, model and 2 h CPU budget. Writes docs/v2/results.md + results.json.
 # Every step resumes: run it again after an interruption (a killed epoch is redone and not counted).
 #   bash experiments/sim_to_sim_v2.sh          (about 2 h 30 min on 2 CPU cores)
+# On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
