@@ -48,21 +48,23 @@ def _row(label: str, m: dict) -> str:
             f"{_num(m.get('head_phi_mae'))} | {_num(m.get('mpjpe_mm'))} |")
 
 
+def _run_config(run: Path) -> dict:
+    """A run's resolved training config (config.yaml), {} when it has none."""
+    path = run / "config.yaml"
+    return (yaml.safe_load(path.read_text()) or {}) if path.is_file() else {}
+
+
 def _config_name(run: Path) -> str:
-    return str((yaml.safe_load((run / "config.yaml").read_text()) or {}).get("name", "sim_to_sim_cpu"))
+    return str(_run_config(run).get("name", "sim_to_sim_cpu"))
 
 
 def _train_sets(run: Path) -> list[str]:
-    """Folder names of the training sets in a run's config.yaml."""
-    cfg = yaml.safe_load((run / "config.yaml").read_text()) or {}
-    return [Path(d["path"]).name for d in cfg.get("data", {}).get("train", [])]
+    """Folder names of the training sets of a run."""
+    return [Path(d["path"]).name for d in _run_config(run).get("data", {}).get("train", [])]
 
 
 def _orientation_frame(run: Path) -> str:
-    cfg = run / "config.yaml"
-    if not cfg.is_file():
-        return "camera"
-    return str((yaml.safe_load(cfg.read_text()) or {}).get("orientation_frame", "camera"))
+    return str(_run_config(run).get("orientation_frame", "camera"))
 
 
 def _table(rows: list[dict], key: str) -> list[str]:
