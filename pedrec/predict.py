@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from pedrec.eval.decode import Predictions, allocentric_to_camera
+from pedrec.eval.decode import Predictions, allocentric_to_camera, hip_rays
 from pedrec.eval.inference import Predictor, predict_image_boxes
 from pedrec.eval.report import write_json
 from pedrec.geometry import intrinsics_from_fovy
@@ -229,7 +229,7 @@ def run_predict(
             Predictions.concatenate([])
         if orientation_frame == "allocentric" and bxs:
             h, w = image.shape[:2]
-            pred = allocentric_to_camera(pred, intrinsics_from_fovy(w, h, fovy_deg))
+            pred = allocentric_to_camera(pred, hip_rays(pred, intrinsics_from_fovy(w, h, fovy_deg)))
         model_seconds += time.perf_counter() - t0
         n_persons += len(bxs)
         return pred

@@ -143,14 +143,19 @@ def merge_flip(pred: Predictions, flipped: Predictions) -> Predictions:
     )
 
 
-def allocentric_to_camera(pred: Predictions, K: np.ndarray) -> Predictions:
+def hip_rays(pred: Predictions, K: np.ndarray) -> np.ndarray:
+    """(N, 3) viewing rays through the predicted hip pixels; K (3, 3), or (N, 3, 3) one per person."""
+    return pixel_ray(pred.joints_2d[:, ROOT_JOINT], K)
+
+
+def allocentric_to_camera(pred: Predictions, rays: np.ndarray, where: np.ndarray | None = None) -> Predictions:
     """An allocentric model's predictions with body and head phi turned into the camera frame.
 
-    The viewing ray goes through each person's predicted hip pixel (full-image px) and the intrinsics K
-    ((3, 3), or (N, 3, 3) one per person): all an inference-time caller has.
+    `rays` (N, 3) are camera-frame points on each person's viewing ray: :func:`hip_rays` at inference time.
+    Rows outside `where` (N,) keep their phi.
     """
-    rays = pixel_ray(pred.joints_2d[:, ROOT_JOINT], K)
+    rows = np.ones(len(pred), bool) if where is None else np.asarray(where, bool)
     body, head = pred.body.copy(), pred.head.copy()
-    body[:, 1] = allocentric_to_camera_phi(body[:, 1], rays)
-    head[:, 1] = allocentric_to_camera_phi(head[:, 1], rays)
+    for arr in (body, head):
+        arr[rows, 1] = allocentric_to_camera_phi(arr[rows, 1], np.asarray(rays)[rows])
     return Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, body, head)

@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 
 from pedrec.eval.breakdown import action_breakdown, distance_breakdown
-from pedrec.eval.decode import Predictions
+from pedrec.eval.decode import Predictions, allocentric_to_camera, hip_rays
 from pedrec.eval.inference import Predictor, predict_samples
 from pedrec.eval.summary import metrics_dict, per_sample_errors
-from pedrec.geometry import allocentric_to_camera_phi, camera_to_allocentric_phi, pixel_ray
+from pedrec.geometry import camera_to_allocentric_phi
 from pedrec.skeleton import NUM_JOINTS, ROOT_JOINT
 
 ORIENTATION_FRAMES: tuple[str, ...] = ("camera", "allocentric")
@@ -202,16 +202,14 @@ def conversion_rays(pred: Predictions, gt: GroundTruth) -> tuple[np.ndarray, np.
         np.isfinite(pred.joints_2d[:, ROOT_JOINT]), axis=1)
     rays = np.where(np.all(np.isfinite(gt.position), axis=1)[:, None], gt.position, np.nan)
     if has_k.any():
-        rays[has_k] = pixel_ray(pred.joints_2d[has_k, ROOT_JOINT], gt.K[has_k])
+        rays[has_k] = hip_rays(pred.take(has_k), gt.K[has_k])
     return rays, has_k, np.all(np.isfinite(rays), axis=1)
 
 
 def _to_camera(pred: Predictions, gt: GroundTruth) -> tuple[Predictions, tuple[np.ndarray, np.ndarray], int]:
     """Allocentric phi predictions -> camera frame (see :func:`conversion_rays`); also how many used K."""
     rays, has_k, known = conversion_rays(pred, gt)
-    out = Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, pred.body.copy(), pred.head.copy())
-    for arr in (out.body, out.head):
-        arr[known, 1] = allocentric_to_camera_phi(arr[known, 1], rays[known])
+    out = allocentric_to_camera(pred, rays, known)
     return out, (pred.body[:, 1].copy(), pred.head[:, 1].copy()), int(has_k.sum())
 
 
