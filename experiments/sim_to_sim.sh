@@ -5,43 +5,36 @@
 # Every step resumes: run it again after an interruption.
 #   bash experiments/sim_to_sim.sh            (about 2 h 30 min on 2 CPU cores)
 # On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
-# Scale with EPOCHS (cycle 1) / EPOCHS2 / EPOCHS3 / EPOCHS4 and the *_SHARDS of experiments/sets.sh.
+# Scale with EPOCHS (cycle 1) / EPOCHS2 / EPOCHS3 / EPOCHS4 and the *_SHARDS of experiments/common.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=${BIN:-.venv/bin}
-export MUJOCO_GL=${MUJOCO_GL:-egl}
-OUT=out/exp
 RUN=runs/sim_to_sim_cpu
-SHARED=${SHARED:-../shared/data}
 EPOCHS=${EPOCHS:-20}
 EPOCHS2=${EPOCHS2:-15}
 EPOCHS3=${EPOCHS3:-34}
 CIRCLE3_WEIGHT=${CIRCLE3_WEIGHT:-15.0}
 ROM3_WEIGHT=${ROM3_WEIGHT:-3.0}
 EPOCHS4=${EPOCHS4:-8}
-mkdir -p "$OUT" docs
-# shellcheck source=experiments/sets.sh
-source experiments/sets.sh
+# shellcheck source=experiments/common.sh
+source experiments/common.sh
+mkdir -p docs
 
 set_rom
 set_circle
 set_c01_val
 "$BIN/simgen" stats "$OUT/rom" "$OUT/circle" "$OUT/c01_val" --out "$OUT/stats" >/dev/null
 
-RESUME=""
-[ -f "$RUN/last.pt" ] && RESUME="--resume"
-"$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "stages.0.unfrozen_epochs=$EPOCHS" $RESUME
+train "$RUN" --config configs/sim_to_sim_cpu.yaml --set "stages.0.unfrozen_epochs=$EPOCHS"
 
 # Cycle 2 (the paper repeats its 1cycle schedule): twice the training data, from cycle 1's weights.
 set_rom2
 set_circle2
 RUN2=${RUN}_c2
-RESUME=""
-[ -f "$RUN2/last.pt" ] && RESUME="--resume"
-"$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "out=$RUN2" --set "init_checkpoint=$RUN/last.pt" \
+train "$RUN2" --config configs/sim_to_sim_cpu.yaml --set "out=$RUN2" --set "init_checkpoint=$RUN/last.pt" \
   --set "stages.0.unfrozen_epochs=$EPOCHS2" \
   --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.0}" \
-  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 2.0}" $RESUME
+  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 2.0}"
+
 # Cycle 3: more and more varied training data (plazas with parked cars, poles, trees, bins and hydrants that
 # occlude people), and orientation learned relative to the viewing ray (orientation_frame: allocentric): a crop
 # cannot show where in the image it was cut, so camera-frame phi is off by the ray angle (up to 30 deg at a
@@ -50,42 +43,32 @@ RESUME=""
 set_circle3
 set_rom3
 RUN3=${RUN}_c3
-RESUME=""
-[ -f "$RUN3/last.pt" ] && RESUME="--resume"
 # Source weights roughly follow the sets' sizes (thousands of person-frames); validation during training is
 # monitoring only (the reported numbers come from pedrec eval on the whole set with last.pt).
-"$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "out=$RUN3" --set "init_checkpoint=$RUN2/last.pt" \
-  --set "stages.0.unfrozen_epochs=$EPOCHS3" --set orientation_frame=allocentric --set data.val.0.max_samples=256 \
-  --set data.train.0.weight=1.2 --set data.train.1.weight=2.8 \
-  --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.2}" \
-  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 3.0}" \
-  --set "data.train.4={kind: pedrec, name: sim_rom3, path: ../$OUT/rom3, weight: $ROM3_WEIGHT}" \
-  --set "data.train.5={kind: pedrec, name: sim_circle3, path: ../$OUT/circle3, weight: $CIRCLE3_WEIGHT}" $RESUME
-"$BIN/pedrec" eval --checkpoint "$RUN3/last.pt" --data "$OUT/c01_val" --out "$RUN3/eval_c01" --flip-test \
-  --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
+ALLOCENTRIC_DATA=(
+  --set orientation_frame=allocentric --set data.val.0.max_samples=256
+  --set data.train.0.weight=1.2 --set data.train.1.weight=2.8
+  --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.2}"
+  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 3.0}"
+  --set "data.train.4={kind: pedrec, name: sim_rom3, path: ../$OUT/rom3, weight: $ROM3_WEIGHT}"
+  --set "data.train.5={kind: pedrec, name: sim_circle3, path: ../$OUT/circle3, weight: $CIRCLE3_WEIGHT}"
+)
+train "$RUN3" --config configs/sim_to_sim_cpu.yaml --set "out=$RUN3" --set "init_checkpoint=$RUN2/last.pt" \
+  --set "stages.0.unfrozen_epochs=$EPOCHS3" "${ALLOCENTRIC_DATA[@]}"
+evaluate "$RUN3" c01_val
 
 # Cycle 4, a short one with the rest of the 2 h budget: SIM-ROM falls (trip_fall seen from all around; the
 # validation's falls are other seeds and bodies), since falls scored worst after cycle 3.
 set_rom4_falls
 RUN4=${RUN}_c4
-RESUME=""
-[ -f "$RUN4/last.pt" ] && RESUME="--resume"
-"$BIN/pedrec" train --config configs/sim_to_sim_cpu.yaml --set "out=$RUN4" --set "init_checkpoint=$RUN3/last.pt" \
+train "$RUN4" --config configs/sim_to_sim_cpu.yaml --set "out=$RUN4" --set "init_checkpoint=$RUN3/last.pt" \
   --set "stages.0.unfrozen_epochs=$EPOCHS4" --set stages.0.backbone_lr=0.001 --set stages.0.unfrozen_lr=0.001 \
-  --set orientation_frame=allocentric --set data.val.0.max_samples=256 \
-  --set data.train.0.weight=1.2 --set data.train.1.weight=2.8 \
-  --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.2}" \
-  --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 3.0}" \
-  --set "data.train.4={kind: pedrec, name: sim_rom3, path: ../$OUT/rom3, weight: $ROM3_WEIGHT}" \
-  --set "data.train.5={kind: pedrec, name: sim_circle3, path: ../$OUT/circle3, weight: $CIRCLE3_WEIGHT}" \
-  --set "data.train.6={kind: pedrec, name: sim_rom4_falls, path: ../$OUT/rom4_falls, weight: 3.0}" $RESUME
-"$BIN/pedrec" eval --checkpoint "$RUN4/last.pt" --data "$OUT/c01_val" --out "$RUN4/eval_c01" --flip-test \
-  --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
+  "${ALLOCENTRIC_DATA[@]}" \
+  --set "data.train.6={kind: pedrec, name: sim_rom4_falls, path: ../$OUT/rom4_falls, weight: 3.0}"
+evaluate "$RUN4" c01_val
 # The same validation scenes at the paper's 1080 rows (it rendered 1920x1080): people three times as tall in
 # pixels. Same seed and settings otherwise, so the same scenes, people and poses.
 set_c01_val_1080
-"$BIN/pedrec" eval --checkpoint "$RUN4/last.pt" --data "$OUT/c01_val_1080" --out "$RUN4/eval_c01_1080" \
-  --flip-test --bf16
+evaluate "$RUN4" c01_val_1080
 "$BIN/python" experiments/write_results.py --run "$RUN4" --also-trained "$RUN" --also-trained "$RUN2" \
-  --also-trained "$RUN3" --data "$OUT" \
-  --render-seconds "$render_s" --out docs
+  --also-trained "$RUN3" --data "$OUT" --render-seconds "$render_s" --out docs

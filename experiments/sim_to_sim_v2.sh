@@ -8,23 +8,15 @@
 # On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=${BIN:-.venv/bin}
-export MUJOCO_GL=${MUJOCO_GL:-egl}
-OUT=out/exp
 RUN=runs/sim_to_sim_v2_cpu
-SHARED=${SHARED:-../shared/data}
-mkdir -p "$OUT" docs/v2
-# shellcheck source=experiments/sets.sh
-source experiments/sets.sh
+# shellcheck source=experiments/common.sh
+source experiments/common.sh
+mkdir -p docs/v2
 
 for s in rom circle rom2 circle2 circle3 rom3 rom4_falls circle5 rom5 c01_val c01_val_1080; do "set_$s"; done
 
-RESUME=""
-[ -f "$RUN/last.pt" ] && RESUME="--resume"
-"$BIN/pedrec" train --config configs/sim_to_sim_v2_cpu.yaml $RESUME
-"$BIN/pedrec" eval --checkpoint "$RUN/last.pt" --data "$OUT/c01_val" --out "$RUN/eval_c01" --flip-test \
-  --bf16 $([ -d "$SHARED/real_persons" ] && echo --sim2real "$SHARED")
-"$BIN/pedrec" eval --checkpoint "$RUN/last.pt" --data "$OUT/c01_val_1080" --out "$RUN/eval_c01_1080" \
-  --flip-test --bf16
+train "$RUN" --config configs/sim_to_sim_v2_cpu.yaml
+evaluate "$RUN" c01_val
+evaluate "$RUN" c01_val_1080
 "$BIN/python" experiments/write_results.py --run "$RUN" --data "$OUT" --render-seconds "$render_s" --out docs/v2 \
   --notes experiments/results_notes_v2.md --script experiments/sim_to_sim_v2.sh

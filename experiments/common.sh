@@ -1,9 +1,15 @@
-# The sim-to-sim experiment's datasets, one bash function each; sourced by experiments/sim_to_sim*.sh.
-# Needs BIN, OUT, SHARED. Each renders (or, when it is already complete, skips) one set and validates it;
-# render_s adds up the rendering wall time.
+# What the sim-to-sim experiment scripts (experiments/sim_to_sim*.sh) share: the environment, the datasets (one
+# bash function each), and train/evaluate steps that resume. Sourced from the repository root.
+# Each set_* function renders (or, when it is already complete, skips) one set and validates it; render_s adds
+# up the rendering wall time.
 # Training sets: built-in procedural motions (+ the SNU-rig CMU clips for ROM when ../shared is there), bodies
 # and appearances from seeds 0..100000. Validation: a street scene, other seeds, bodies/appearances from
 # 200000..300000, other clips (the MotionBuilder- and DAZ-rig CMU clips when available).
+BIN=${BIN:-.venv/bin}
+export MUJOCO_GL=${MUJOCO_GL:-egl}
+OUT=out/exp
+SHARED=${SHARED:-../shared/data}
+mkdir -p "$OUT"
 ROM_SHARDS=${ROM_SHARDS:-24}
 CIRCLE_SHARDS=${CIRCLE_SHARDS:-24}
 C01_SHARDS=${C01_SHARDS:-10}
@@ -59,4 +65,19 @@ set_c01_val() {
 set_c01_val_1080() {  # the same validation scenes at the paper's 1080 rows: people three times as tall in pixels
   render c01_val_1080 --scenario c01 --seed 200 --set shards="$C01_SHARDS" --set actors.clips="$C01_CLIPS" \
     --set actors.clip_share=0.3 --set render.width=1440 --set render.height=1080
+}
+
+train() {  # train RUN_DIR PEDREC_TRAIN_ARGS...: resumes when RUN_DIR holds a last.pt (a finished run is a no-op)
+  local run=$1 resume=()
+  shift
+  [ -f "$run/last.pt" ] && resume=(--resume)
+  "$BIN/pedrec" train "$@" "${resume[@]}"
+}
+
+evaluate() {  # evaluate RUN_DIR SET: RUN_DIR/last.pt on OUT/SET -> RUN_DIR/eval_<SET without "_val">, flip test;
+  # on c01_val also the sim-to-real check when the real persons are there
+  local run=$1 set=$2 extra=()
+  [ "$set" = c01_val ] && [ -d "$SHARED/real_persons" ] && extra=(--sim2real "$SHARED")
+  "$BIN/pedrec" eval --checkpoint "$run/last.pt" --data "$OUT/$set" --out "$run/eval_${set/_val/}" --flip-test \
+    --bf16 "${extra[@]}"
 }
