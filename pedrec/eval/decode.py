@@ -7,7 +7,9 @@ The inverse of the encoding in :mod:`pedrec.transforms.augment` / :mod:`pedrec.c
 Flip test: a horizontally flipped crop (affine with ``flip=True``) shows a mirrored person, so the network's
 "left wrist" there is the person's right wrist. :func:`unflip_predictions` swaps left/right joints, mirrors the
 3D x axis and maps phi -> 180 - phi; 2D needs no mirroring because the flipped affine's inverse already maps
-crop pixels back to the unflipped image. :func:`merge_flip` averages the two predictions (phi by circular mean).
+crop pixels back to the unflipped image. :func:`merge_flip` averages the two predictions, except phi: that comes
+from the view whose phi distribution is sharper (``phi_confidence``), because two angles that disagree average to
+one between them that neither view predicted.
 """
 
 from __future__ import annotations
@@ -30,6 +32,8 @@ from pedrec.transforms.crops import invert_affine
 
 #: Raw output names a predictor returns (normalised units, see pedrec.nn.model.PedRecOutput).
 RAW_KEYS: tuple[str, ...] = ("joints_2d", "joints_3d", "visibility", "orientation")
+#: Optional raw output: (N, 2) [body, head] length of the expected unit vector of the phi bins, in [0, 1].
+PHI_CONFIDENCE_KEY: str = "phi_confidence"
 
 
 @dataclass
@@ -37,7 +41,8 @@ class Predictions:
     """Decoded predictions of N person crops.
 
     joints_2d (N, 26, 2) full-image px; joints_3d (N, 26, 3) hip-relative mm (camera axes);
-    visibility (N, 26) in [0, 1]; body / head (N, 2) [theta, phi] degrees.
+    visibility (N, 26) in [0, 1]; body / head (N, 2) [theta, phi] degrees;
+    phi_confidence (N, 2) [body, head] in [0, 1] (see :data:`PHI_CONFIDENCE_KEY`), NaN when the predictor gave none.
     """
 
     joints_2d: np.ndarray
@@ -45,6 +50,11 @@ class Predictions:
     visibility: np.ndarray
     body: np.ndarray
     head: np.ndarray
+    phi_confidence: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.phi_confidence is None:
+            self.phi_confidence = np.full((len(self.body), 2), np.nan)
 
     def __len__(self) -> int:
         return int(self.joints_2d.shape[0])
@@ -55,7 +65,7 @@ class Predictions:
         if not parts:
             return Predictions(
                 np.zeros((0, NUM_JOINTS, 2)), np.zeros((0, NUM_JOINTS, 3)), np.zeros((0, NUM_JOINTS)),
-                np.zeros((0, 2)), np.zeros((0, 2)),
+                np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)),
             )
         return Predictions(**{f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Predictions)})
 
@@ -93,12 +103,18 @@ def decode_outputs(
     inv = np.stack([invert_affine(a) for a in aff]) if n else np.zeros((0, 2, 3))
     image_px = np.einsum("njk,nik->nji", crop_px, inv[:, :, :2]) + inv[:, None, :, 2]
     orient = decode_orientation(np.asarray(raw["orientation"], dtype=np.float64))
+    confidence = None
+    if PHI_CONFIDENCE_KEY in raw:
+        confidence = np.asarray(raw[PHI_CONFIDENCE_KEY], dtype=np.float64)
+        if confidence.shape != (n, 2):
+            raise ValueError(f"raw output {PHI_CONFIDENCE_KEY!r} has shape {confidence.shape}, expected {(n, 2)}")
     return Predictions(
         joints_2d=image_px,
         joints_3d=decode_joints_3d(np.asarray(raw["joints_3d"])).astype(np.float64),
         visibility=np.asarray(raw["visibility"], dtype=np.float64),
         body=orient[:, 0],
         head=orient[:, 1],
+        phi_confidence=confidence,
     )
 
 
@@ -113,6 +129,7 @@ def unflip_predictions(pred: Predictions) -> Predictions:
         visibility=flip_joint_flags(pred.visibility),
         body=flip_orientation(pred.body),
         head=flip_orientation(pred.head),
+        phi_confidence=pred.phi_confidence,
     )
 
 
@@ -126,20 +143,32 @@ def circular_mean_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def merge_flip(pred: Predictions, flipped: Predictions) -> Predictions:
-    """Average a prediction with the unflipped prediction of the flipped crop (flip test)."""
+    """Merge a prediction with the unflipped prediction of the flipped crop (flip test).
+
+    Joints, visibility and theta are averaged. Phi is taken from the view with the larger ``phi_confidence``:
+    averaging two views that disagree (one says front, the other side) gives an angle neither predicted; on the
+    SIM-C01-style set the average scored below the unflipped view alone (docs/evaluation.md).
+    Where a confidence is missing (NaN), phi is the circular mean of the two.
+    """
     if len(pred) != len(flipped):
         raise ValueError(f"flip test: {len(pred)} predictions but {len(flipped)} flipped predictions")
     f = unflip_predictions(flipped)
+    c, cf = pred.phi_confidence, f.phi_confidence
+    known = np.isfinite(c) & np.isfinite(cf)
+    take_flipped = known & (cf > c)
 
-    def orient(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-        return np.stack([0.5 * (p[:, 0] + q[:, 0]), circular_mean_deg(p[:, 1], q[:, 1])], axis=-1)
+    def orient(p: np.ndarray, q: np.ndarray, part: int) -> np.ndarray:
+        phi = np.where(known[:, part], np.where(take_flipped[:, part], q[:, 1], p[:, 1]),
+                       circular_mean_deg(p[:, 1], q[:, 1]))
+        return np.stack([0.5 * (p[:, 0] + q[:, 0]), phi], axis=-1)
 
     return Predictions(
         joints_2d=0.5 * (pred.joints_2d + f.joints_2d),
         joints_3d=0.5 * (pred.joints_3d + f.joints_3d),
         visibility=0.5 * (pred.visibility + f.visibility),
-        body=orient(pred.body, f.body),
-        head=orient(pred.head, f.head),
+        body=orient(pred.body, f.body, 0),
+        head=orient(pred.head, f.head, 1),
+        phi_confidence=np.where(known, np.maximum(c, cf), np.nan),
     )
 
 
@@ -158,4 +187,4 @@ def allocentric_to_camera(pred: Predictions, rays: np.ndarray, where: np.ndarray
     body, head = pred.body.copy(), pred.head.copy()
     for arr in (body, head):
         arr[rows, 1] = allocentric_to_camera_phi(arr[rows, 1], np.asarray(rays)[rows])
-    return Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, body, head)
+    return Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, body, head, pred.phi_confidence)

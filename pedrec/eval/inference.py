@@ -38,6 +38,8 @@ class ModelPredictor:
         self.bf16 = bool(bf16)
 
     def __call__(self, images: np.ndarray) -> dict[str, np.ndarray]:
+        from pedrec.nn.softargmax import circular_resultant
+
         torch = self.torch
         x = torch.from_numpy(np.ascontiguousarray(images, dtype=np.float32)).to(self.device)
         with torch.no_grad(), torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=self.bf16):
@@ -47,6 +49,9 @@ class ModelPredictor:
             "joints_3d": out.joints_3d.float().cpu().numpy(),
             "visibility": out.visibility.float().cpu().numpy(),
             "orientation": out.orientation.float().cpu().numpy(),
+            "phi_confidence": torch.stack(
+                [circular_resultant(out.body_phi_logits), circular_resultant(out.head_phi_logits)], dim=-1
+            ).cpu().numpy(),
         }
 
 

@@ -47,7 +47,7 @@ def save_predictions(path: str | os.PathLike, result: Any) -> Path:
     p, g = result.predictions, result.gt
     arrays = {
         "pred_joints_2d": p.joints_2d, "pred_joints_3d": p.joints_3d, "pred_visibility": p.visibility,
-        "pred_body": p.body, "pred_head": p.head,
+        "pred_body": p.body, "pred_head": p.head, "pred_phi_confidence": p.phi_confidence,
     }
     if result.allocentric is not None:
         arrays["pred_body_phi_allocentric"], arrays["pred_head_phi_allocentric"] = result.allocentric

@@ -47,10 +47,7 @@ def circular_expectation(logits: torch.Tensor) -> torch.Tensor:
 
     Mass split across the 0/1 seam averages to the seam, not to 0.5 as the linear expectation does.
     """
-    probs = torch.softmax(logits.float(), dim=-1)
-    ang = 2.0 * math.pi * bin_centers(logits.shape[-1], logits.device)
-    s = (probs * torch.sin(ang)).sum(dim=-1)
-    c = (probs * torch.cos(ang)).sum(dim=-1)
+    s, c = _expected_unit_vector(logits)
     # Keep atan2 (and its gradient) finite where the resultant vanishes, e.g. a uniform distribution.
     degenerate = (s * s + c * c) < CIRCULAR_EPS**2
     s_safe = torch.where(degenerate, torch.zeros_like(s), s)
@@ -58,3 +55,18 @@ def circular_expectation(logits: torch.Tensor) -> torch.Tensor:
     mean = torch.remainder(torch.atan2(s_safe, c_safe) / (2.0 * math.pi), 1.0)
     mean = torch.where(mean >= 1.0, mean - 1.0, mean)  # float rounding of remainder(-tiny, 1)
     return torch.where(degenerate, torch.full_like(mean, 0.5), mean)
+
+
+def circular_resultant(logits: torch.Tensor) -> torch.Tensor:
+    """(..., n) periodic bin logits -> (...,) length in [0, 1] of the expected unit vector.
+
+    A confidence: near 1 for a sharp single peak, near 0 for a flat or two-sided (e.g. front/back) distribution.
+    """
+    s, c = _expected_unit_vector(logits)
+    return torch.sqrt(s * s + c * c)
+
+
+def _expected_unit_vector(logits: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    probs = torch.softmax(logits.float(), dim=-1)
+    ang = 2.0 * math.pi * bin_centers(logits.shape[-1], logits.device)
+    return (probs * torch.sin(ang)).sum(dim=-1), (probs * torch.cos(ang)).sum(dim=-1)

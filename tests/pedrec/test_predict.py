@@ -50,6 +50,7 @@ def _check_person(p):
     assert len(p["visibility"]) == NUM_JOINTS and all(0.0 <= v <= 1.0 for v in p["visibility"])
     for part in ("body", "head"):
         assert 0.0 <= p[part]["theta"] <= 180.0 and 0.0 <= p[part]["phi"] < 360.0
+        assert 0.0 <= p[part]["phi_confidence"] <= 1.0
 
 
 def test_predict_image_with_coco_detections(tiny_checkpoint, tmp_path, capsys):

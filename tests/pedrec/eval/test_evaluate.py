@@ -145,6 +145,38 @@ def test_unflip_twice_is_identity_and_circular_mean_wraps():
     assert np.all(angular_error(merged.body[:, 1], p.body[:, 1]) < 1e-6)
 
 
+def test_flip_merge_takes_phi_from_the_more_confident_view():
+    z2, z3 = np.zeros((2, NUM_JOINTS, 2)), np.zeros((2, NUM_JOINTS, 3))
+    vis = np.zeros((2, NUM_JOINTS))
+    # Person 0: the unflipped view says front (0), the flipped one side (90) with more confidence; person 1
+    # the other way round. Head: no confidence known, so the circular mean.
+    p = Predictions(z2, z3, vis, np.array([[80.0, 0.0], [90.0, 10.0]]), np.array([[90.0, 0.0], [90.0, 350.0]]),
+                    np.array([[0.3, np.nan], [0.9, np.nan]]))
+    f = unflip_predictions(Predictions(z2, z3, vis, np.array([[100.0, 90.0], [90.0, 200.0]]),
+                                       np.array([[90.0, 90.0], [90.0, 10.0]]), np.array([[0.6, 0.5], [0.2, 0.5]])))
+    m = merge_flip(p, f)
+    np.testing.assert_allclose(m.body, [[90.0, 90.0], [90.0, 10.0]], atol=1e-9)  # theta averaged, phi picked
+    np.testing.assert_allclose(m.head[:, 1], [45.0, 0.0], atol=1e-9)
+    np.testing.assert_allclose(m.phi_confidence[:, 0], [0.6, 0.9])
+    assert np.isnan(m.phi_confidence[:, 1]).all()
+
+
+def test_model_predictor_phi_confidence_is_the_resultant_of_the_phi_bins(tiny_checkpoint):
+    import torch
+
+    from pedrec.eval.inference import load_predictor
+    from pedrec.nn.softargmax import circular_resultant
+
+    predictor, _ = load_predictor(str(tiny_checkpoint))
+    images = np.random.default_rng(0).normal(size=(2, 3, 64, 64)).astype(np.float32)
+    raw = predictor(images)
+    assert raw["phi_confidence"].shape == (2, 2)
+    with torch.no_grad():
+        out = predictor.model(torch.from_numpy(images))
+    np.testing.assert_allclose(raw["phi_confidence"][:, 0], circular_resultant(out.body_phi_logits).numpy(), atol=1e-6)
+    assert decode_outputs(raw, np.tile(np.eye(2, 3), (2, 1, 1)), (64, 64)).phi_confidence.shape == (2, 2)
+
+
 @pytest.mark.parametrize(("flip_test", "workers"), [(False, 0), (True, 0), (True, 2)])
 def test_oracle_gets_perfect_scores_on_sim_data(sim_dir, flip_test, workers):
     samples = _samples(sim_dir)

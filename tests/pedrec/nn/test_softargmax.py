@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from pedrec import codecs
-from pedrec.nn.softargmax import circular_expectation, linear_expectation, soft_argmax_2d
+from pedrec.nn.softargmax import circular_expectation, circular_resultant, linear_expectation, soft_argmax_2d
 from pedrec.nn.targets import phi_soft_labels, theta_soft_labels
 
 
@@ -59,3 +59,12 @@ def test_torch_soft_labels_match_numpy_codecs():
     t_theta = theta_soft_labels(torch.tensor(theta / 180.0), sigma_deg=7.0).numpy()
     np.testing.assert_allclose(t_phi, codecs.phi_soft_labels(phi, 7.0), atol=1e-6)
     np.testing.assert_allclose(t_theta, codecs.theta_soft_labels(theta, 7.0), atol=1e-6)
+
+
+def test_circular_resultant_is_one_for_a_peak_and_zero_for_flat_or_opposite_mass():
+    logits = torch.full((3, 360), -30.0)
+    logits[0, 42] = 30.0
+    logits[2, 0] = logits[2, 180] = 30.0  # front and back equally likely
+    logits[1] = 0.0
+    r = circular_resultant(logits)
+    torch.testing.assert_close(r, torch.tensor([1.0, 0.0, 0.0]), atol=1e-5, rtol=0)
