@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The sim-to-sim experiment, from nothing: render SIM-ROM and SIM-Circle training sets and a SIM-C01-style
-# validation set (disjoint seeds, body and appearance seed ranges and motion clips), train the CPU configuration,
-# evaluate on the validation set and on the real persons, and write docs/results.md + docs/results.json.
+# The sim-to-sim experiment's first recipe, from nothing: render SIM-ROM and SIM-Circle training sets and a
+# SIM-C01-style validation set (disjoint seeds, body and appearance seed ranges and motion clips), train the CPU
+# configuration in four 1cycle cycles, evaluate on the validation set and on the real persons, and write
+# docs/v1/results.md + results.json. Its lessons made the second recipe, experiments/sim_to_sim_v2.sh
+# (docs/results.md), which is the one to run.
 # Every step resumes: run it again after an interruption.
 #   bash experiments/sim_to_sim.sh            (about 2 h 30 min on 2 CPU cores)
 # On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.
@@ -17,7 +19,7 @@ ROM3_WEIGHT=${ROM3_WEIGHT:-3.0}
 EPOCHS4=${EPOCHS4:-8}
 # shellcheck source=experiments/common.sh
 source experiments/common.sh
-mkdir -p docs
+mkdir -p docs/v1
 
 set_rom
 set_circle
@@ -71,4 +73,4 @@ evaluate "$RUN4" c01_val
 set_c01_val_1080
 evaluate "$RUN4" c01_val_1080
 "$BIN/python" experiments/write_results.py --run "$RUN4" --also-trained "$RUN" --also-trained "$RUN2" \
-  --also-trained "$RUN3" --data "$OUT" --render-seconds "$render_s" --out docs
+  --also-trained "$RUN3" --data "$OUT" --render-seconds "$render_s" --out docs/v1

@@ -199,7 +199,7 @@ def main(argv: list[str] | None = None) -> int:
         "",
         "A model that also mixes in real 2D data needs COCO train2017 (not on this machine: the only real 2D "
         "labels here are the evaluation persons themselves, which must not be trained on). With COCO on disk, add "
-        "`{kind: coco, path: ..., images: ...}` to `data.train` in configs/sim_to_sim_cpu.yaml and rerun.",
+        f"`{{kind: coco, path: ..., images: ...}}` to `data.train` in configs/{_config_name(args.run)}.yaml and rerun.",
         "",
         "Predicted body (long) and head (short) orientation arrows on all 104 real persons, for a person to judge: "
         f"`{args.run}/eval_c01/real_persons_orientation.png`.",
