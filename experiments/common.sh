@@ -58,6 +58,9 @@ set_rom5() {  # gestures, falls and CMU clips, with occluders
     --set "actors.motions=[rom, look_around, wave, hitchhike, turn_in_place, trip_fall]" \
     --set "environment.props=$PROPS_ROM"
 }
+set_circle_fresh() {  # a diagnostic, not validation: unseen renders of the training distribution (circle5's settings)
+  render circle_fresh --scenario circle --seed 300 --set shards=8 --set "environment.props=$PROPS_CIRCLE"
+}
 set_c01_val() {
   render c01_val --scenario c01 --seed 200 --set shards="$C01_SHARDS" --set actors.clips="$C01_CLIPS" \
     --set actors.clip_share=0.3

@@ -13,10 +13,11 @@ RUN=runs/sim_to_sim_v2_cpu
 # shellcheck source=experiments/common.sh
 source experiments/common.sh
 
-for s in rom circle rom2 circle2 circle3 rom3 rom4_falls circle5 rom5 c01_val c01_val_1080; do "set_$s"; done
+for s in rom circle rom2 circle2 circle3 rom3 rom4_falls circle5 rom5 c01_val c01_val_1080 circle_fresh; do "set_$s"; done
 
 train "$RUN" --config configs/sim_to_sim_v2_cpu.yaml
 evaluate "$RUN" c01_val
 evaluate "$RUN" c01_val_1080
+evaluate "$RUN" circle_fresh  # how far the validation scenario is from the training one
 "$BIN/python" experiments/write_results.py --run "$RUN" --data "$OUT" --render-seconds "$render_s" --out docs \
   --notes experiments/results_notes_v2.md --script experiments/sim_to_sim_v2.sh

@@ -94,6 +94,8 @@ def main(argv: list[str] | None = None) -> int:
     metrics = json.loads((args.run / "eval_c01" / "metrics.json").read_text())
     hd_path = args.run / "eval_c01_1080" / "metrics.json"  # the same validation scenes rendered at 1080 rows
     hd = json.loads(hd_path.read_text()) if hd_path.is_file() else None
+    fresh_path = args.run / "eval_circle_fresh" / "metrics.json"  # unseen renders of the training distribution
+    fresh = json.loads(fresh_path.read_text()) if fresh_path.is_file() else None
     epochs = [json.loads(line) for run in [*args.also_trained, args.run]
               for line in (run / "metrics.jsonl").read_text().splitlines() if line.strip()]
     if epochs:  # the run's own epoch timings (survive a resumed script)
@@ -103,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
     runs = [*args.also_trained, args.run]
     names = list(dict.fromkeys(n for run in runs for n in _train_sets(run)))  # in order, once each
-    names += ["c01_val"] + (["c01_val_1080"] if hd is not None else [])
+    names += ["c01_val"] + (["c01_val_1080"] if hd is not None else []) + (["circle_fresh"] if fresh else [])
     data = {name: _manifest(args.data / name) for name in names if (args.data / name).is_dir()}
     results = {k: metrics.get(k) for k in KEYS}
     results.update({
@@ -124,6 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     if hd is not None:
         results["validation_1080"] = {**{k: hd.get(k) for k in KEYS}, "validation_n": hd.get("n"),
                                       "tables": hd.get("tables", {})}
+    if fresh is not None:
+        results["training_distribution"] = {**{k: fresh.get(k) for k in KEYS}, "validation_n": fresh.get("n")}
     args.out.mkdir(parents=True, exist_ok=True)
     tmp = args.out / f"results.json.tmp{os.getpid()}"
     tmp.write_text(json.dumps(results, indent=2) + "\n")
@@ -165,6 +169,8 @@ def main(argv: list[str] | None = None) -> int:
         f"{_pct(PAPER['head_phi_acc45'])} | {PAPER['head_phi_mae']} | {PAPER['mpjpe_mm']} |",
         _row(f"ours, {data.get('c01_val', {}).get('height', 360)} rows (n = {r['validation_n']})", r),
         *([_row(f"ours, the same scenes at 1440x1080 (n = {hd.get('n')})", hd)] if hd is not None else []),
+        *([_row(f"ours on fresh SIM-Circle renders: the training distribution, unseen seed (n = {fresh.get('n')})",
+                fresh)] if fresh is not None else []),
         "",
         f"P-MPJPE {_num(r['pmpjpe_mm'])} mm; body theta MAE {_num(r['body_theta_mae'])} deg, head theta MAE "
         f"{_num(r['head_theta_mae'])} deg; PCK@0.2 {_pct(r['pck_0_2'])} %; visibility accuracy "
