@@ -63,6 +63,12 @@ set_rom_far() {  # ROM gestures, falls and CMU clips seen from car height at the
     --set "actors.motions=[rom, look_around, wave, hitchhike, turn_in_place, trip_fall]" \
     --set "environment.props=$PROPS_ROM" --set "camera.distance_m=[10.0, 28.0]" --set "camera.height_m=[0.9, 1.6]"
 }
+set_rom_street() {  # the same ROM motions on the street layout, with the street set's camera heights and distances
+  render rom_street --scenario rom --seed 110 --set shards=32 --set actors.clips="$ROM_CLIPS" \
+    --set "actors.motions=[rom, look_around, wave, hitchhike, turn_in_place, trip_fall]" \
+    --set "environment.props=$PROPS_ROM" --set environment.layout=street --set "camera.distance_m=[3.0, 26.0]" \
+    --set "camera.height_m=[1.1, 1.6]"
+}
 set_circle_fresh() {  # a diagnostic, not validation: unseen renders of the training distribution (circle5's settings)
   render circle_fresh --scenario circle --seed 300 --set shards=8 --set "environment.props=$PROPS_CIRCLE"
 }

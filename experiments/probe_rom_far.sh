@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # A probe beyond the 2 h budget, run after experiments/sim_to_sim_v2.sh: does the street set's weakness on gestures
 # come from never seeing them at street distances? Six more low-lr epochs from the v2 model, once with ROM
-# gestures/falls/clips at 10-28 m from car height (rom_far) added to the data, once without (the control).
+# gestures/falls/clips at 10-28 m from car height (rom_far) added to the data, once without (the control), and once
+# with the same motions on the street layout at the street set's camera heights and distances (rom_street).
 # Findings: docs/results.md, "How far the validation scenario is from the training one".
-#   bash experiments/probe_rom_far.sh          (about 25 min on 2 CPU cores)
+#   bash experiments/probe_rom_far.sh          (about 40 min on 2 CPU cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=experiments/common.sh
@@ -16,3 +17,7 @@ train runs/probe_rom_far "${COMMON[@]}" --set out=runs/probe_rom_far \
 evaluate runs/probe_rom_far c01_val
 train runs/probe_control "${COMMON[@]}" --set out=runs/probe_control
 evaluate runs/probe_control c01_val
+set_rom_street
+train runs/probe_rom_street "${COMMON[@]}" --set out=runs/probe_rom_street \
+  --set "data.train.9={kind: pedrec, name: sim_rom_street, path: ../$OUT/rom_street, weight: 6.0}"
+evaluate runs/probe_rom_street c01_val
