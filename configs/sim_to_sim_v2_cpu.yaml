@@ -1,5 +1,5 @@
 # The sim-to-sim experiment's second recipe (experiments/sim_to_sim_v2.sh): what the first run
-# (experiments/sim_to_sim.sh, docs/results.md) learned, from the first epoch and in one 1cycle schedule:
+# (experiments/sim_to_sim.sh, docs/v1/results.md) learned, from the first epoch and in one 1cycle schedule:
 # ray-relative orientation labels, occluder-rich plazas, SIM-ROM falls and CMU clips. Same validation set,
 # same model, same 2 h CPU budget.
 inherit: sim_to_sim_cpu.yaml

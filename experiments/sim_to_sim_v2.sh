@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The sim-to-sim experiment's second recipe: everything the first run (experiments/sim_to_sim.sh, four 1cycle
-# cycles, docs/results.md) learned, from the first epoch: ray-relative orientation labels, occluder-rich plazas,
+# cycles, docs/v1/results.md) learned, from the first epoch: ray-relative orientation labels, occluder-rich plazas,
 # SIM-ROM falls and CMU clips, all training sets in one 1cycle schedule (configs/sim_to_sim_v2_cpu.yaml).
 # Same validation sets, model and 2 h CPU budget. Writes docs/results.md + results.json (the first recipe's
 # results are in docs/v1/).
