@@ -25,6 +25,8 @@ C01_CLIPS="[]"
 # Occluders for the later training sets: parked cars, poles, trees, bins and hydrants on the plazas.
 PROPS_CIRCLE="{car: 4, pole: 6, bin: 3, tree: 4, hydrant: 2}"
 PROPS_ROM="{car: 2, pole: 3, bin: 2, tree: 2}"
+# ROM motions beyond the range-of-motion clips: gestures, turns and falls.
+ROM_GESTURES="[rom, look_around, wave, hitchhike, turn_in_place, trip_fall]"
 render_s=${render_s:-0}
 
 render() {  # simgen render OUT_NAME ARGS..., adding its wall time to render_s, then validate
@@ -55,17 +57,17 @@ set_circle5() {
 }
 set_rom5() {  # gestures, falls and CMU clips, with occluders
   render rom5 --scenario rom --seed 108 --set shards="$ROM5_SHARDS" --set actors.clips="$ROM_CLIPS" \
-    --set "actors.motions=[rom, look_around, wave, hitchhike, turn_in_place, trip_fall]" \
+    --set "actors.motions=$ROM_GESTURES" \
     --set "environment.props=$PROPS_ROM"
 }
 set_rom_far() {  # ROM gestures, falls and CMU clips seen from car height at the street set's distances
   render rom_far --scenario rom --seed 109 --set shards=32 --set actors.clips="$ROM_CLIPS" \
-    --set "actors.motions=[rom, look_around, wave, hitchhike, turn_in_place, trip_fall]" \
+    --set "actors.motions=$ROM_GESTURES" \
     --set "environment.props=$PROPS_ROM" --set "camera.distance_m=[10.0, 28.0]" --set "camera.height_m=[0.9, 1.6]"
 }
 set_rom_street() {  # the same ROM motions on the street layout, with the street set's camera heights and distances
   render rom_street --scenario rom --seed 110 --set shards=32 --set actors.clips="$ROM_CLIPS" \
-    --set "actors.motions=[rom, look_around, wave, hitchhike, turn_in_place, trip_fall]" \
+    --set "actors.motions=$ROM_GESTURES" \
     --set "environment.props=$PROPS_ROM" --set environment.layout=street --set "camera.distance_m=[3.0, 26.0]" \
     --set "camera.height_m=[1.1, 1.6]"
 }

@@ -35,6 +35,10 @@ def _num(v: float | None, fmt: str = "{:.1f}") -> str:
     return "-" if v is None else fmt.format(v)
 
 
+def _optional_json(path: Path) -> dict | None:
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
 def _manifest(path: Path) -> dict:
     m = json.loads((path / "manifest.json").read_text())
     return {"frames": m["totals"]["frames"], "person_frames": m["totals"]["records"], "seed": m["seeds"]["seed"],
@@ -92,17 +96,14 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     metrics = json.loads((args.run / "eval_c01" / "metrics.json").read_text())
-    hd_path = args.run / "eval_c01_1080" / "metrics.json"  # the same validation scenes rendered at 1080 rows
-    hd = json.loads(hd_path.read_text()) if hd_path.is_file() else None
-    fresh_path = args.run / "eval_circle_fresh" / "metrics.json"  # unseen renders of the training distribution
-    fresh = json.loads(fresh_path.read_text()) if fresh_path.is_file() else None
+    hd = _optional_json(args.run / "eval_c01_1080" / "metrics.json")  # the validation scenes at 1080 rows
+    fresh = _optional_json(args.run / "eval_circle_fresh" / "metrics.json")  # unseen training-distribution renders
     epochs = [json.loads(line) for run in [*args.also_trained, args.run]
               for line in (run / "metrics.jsonl").read_text().splitlines() if line.strip()]
     if epochs:  # the run's own epoch timings (survive a resumed script)
         args.train_seconds = sum(float(e.get("seconds", 0.0)) for e in epochs)
     frames = [_orientation_frame(run) for run in [*args.also_trained, args.run]]
-    s2r_path = args.run / "eval_c01" / "sim2real.json"
-    s2r = json.loads(s2r_path.read_text()) if s2r_path.is_file() else {}
+    s2r = _optional_json(args.run / "eval_c01" / "sim2real.json") or {}
     runs = [*args.also_trained, args.run]
     names = list(dict.fromkeys(n for run in runs for n in _train_sets(run)))  # in order, once each
     names += ["c01_val"] + (["c01_val_1080"] if hd is not None else []) + (["circle_fresh"] if fresh else [])

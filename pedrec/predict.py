@@ -141,14 +141,11 @@ def _detect(detector: Detector, image: np.ndarray, where: str) -> list[list[floa
     return [_box(list(b), f"detector output for {where}") for b in (boxes if boxes is not None else [])]
 
 
-def _finite_or_none(v: float) -> float | None:
-    return round(float(v), 4) if np.isfinite(v) else None
-
-
 def person_records(pred: Predictions, boxes: list[list[float]]) -> list[dict[str, Any]]:
     """Per-person JSON entries: box, 2D (x, y, visibility), 3D mm, visibility and body/head angles.
 
-    ``phi_confidence`` (0 to 1, null if unknown) is how sharp the network's phi distribution was.
+    ``phi_confidence`` (0 to 1; NaN if unknown, null once written by ``write_json``) is how sharp the network's phi
+    distribution was.
     """
     out = []
     for i, box in enumerate(boxes):
@@ -159,9 +156,9 @@ def person_records(pred: Predictions, boxes: list[list[float]]) -> list[dict[str
             "joints_3d_mm": pred.joints_3d[i].round(1).tolist(),
             "visibility": pred.visibility[i].round(4).tolist(),
             "body": {"theta": float(pred.body[i, 0]), "phi": float(pred.body[i, 1]),
-                     "phi_confidence": _finite_or_none(pred.phi_confidence[i, 0])},
+                     "phi_confidence": round(float(pred.phi_confidence[i, 0]), 4)},
             "head": {"theta": float(pred.head[i, 0]), "phi": float(pred.head[i, 1]),
-                     "phi_confidence": _finite_or_none(pred.phi_confidence[i, 1])},
+                     "phi_confidence": round(float(pred.phi_confidence[i, 1]), 4)},
         })
     return out
 

@@ -168,7 +168,7 @@ def merge_flip(pred: Predictions, flipped: Predictions) -> Predictions:
         visibility=0.5 * (pred.visibility + f.visibility),
         body=orient(pred.body, f.body, 0),
         head=orient(pred.head, f.head, 1),
-        phi_confidence=np.where(known, np.maximum(c, cf), np.nan),
+        phi_confidence=np.maximum(c, cf),  # NaN where either is
     )
 
 
@@ -184,7 +184,8 @@ def allocentric_to_camera(pred: Predictions, rays: np.ndarray, where: np.ndarray
     Rows outside `where` (N,) keep their phi.
     """
     rows = np.ones(len(pred), bool) if where is None else np.asarray(where, bool)
+    rays = np.asarray(rays)[rows]
     body, head = pred.body.copy(), pred.head.copy()
     for arr in (body, head):
-        arr[rows, 1] = allocentric_to_camera_phi(arr[rows, 1], np.asarray(rays)[rows])
+        arr[rows, 1] = allocentric_to_camera_phi(arr[rows, 1], rays)
     return Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, body, head, pred.phi_confidence)
