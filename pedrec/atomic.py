@@ -8,6 +8,7 @@ Torch- and mujoco-free; every writer of the toolkit uses these.
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from collections.abc import Iterator
@@ -74,8 +75,33 @@ def json_default(o: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
-def atomic_write_json(path: str | os.PathLike, obj: Any, **dumps_kwargs: Any) -> Path:
-    """Write `obj` as indented JSON (numpy values converted) atomically; returns the path."""
+def finite_json(value: Any) -> Any:
+    """`value` with numpy values made plain, keys made strings and NaN / infinities made None (JSON null)."""
+    import numpy as np
+
+    if isinstance(value, dict):
+        return {str(k): finite_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [finite_json(v) for v in value]
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, (np.floating, float)):
+        v = float(value)
+        return v if math.isfinite(v) else None
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.ndarray):
+        return finite_json(value.tolist())
+    return value
+
+
+def atomic_write_json(path: str | os.PathLike, obj: Any, *, nan_as_null: bool = False, **dumps_kwargs: Any) -> Path:
+    """Write `obj` as indented JSON (numpy values converted) atomically; returns the path.
+
+    With `nan_as_null`, NaN and infinities are written as null (:func:`finite_json`), so the file is strict JSON.
+    """
     dumps_kwargs.setdefault("indent", 2)
     dumps_kwargs.setdefault("default", json_default)
+    if nan_as_null:
+        obj, dumps_kwargs["allow_nan"] = finite_json(obj), False
     return atomic_write(path, json.dumps(obj, **dumps_kwargs) + "\n")

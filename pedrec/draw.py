@@ -171,10 +171,10 @@ def write_image(path: str, rgb: np.ndarray) -> None:
     """Write an RGB image atomically (format from the suffix, PNG by default)."""
     from pathlib import Path
 
-    from pedrec.eval.report import write_atomic
+    from pedrec.atomic import atomic_write
 
     suffix = Path(path).suffix or ".png"
     ok, buf = cv2.imencode(suffix, np.ascontiguousarray(rgb[:, :, ::-1]))
     if not ok:
         raise ValueError(f"cannot encode image for {path}")
-    write_atomic(path, buf.tobytes())
+    atomic_write(path, buf.tobytes())

@@ -181,6 +181,33 @@ def allocentric_to_camera_phi(phi_allo: np.ndarray | float, position_cam: np.nda
     return wrap_degrees(np.asarray(phi_allo, dtype=np.float64) + (ray_azimuth(position_cam) - 90.0))
 
 
+#: The frames a model's phi can be trained in: "camera" (PedRec's labels) or "allocentric" (ray-relative).
+ORIENTATION_FRAMES: tuple[str, ...] = ("camera", "allocentric")
+
+
+def check_orientation_frame(frame: str, where: str = "orientation_frame") -> str:
+    """`frame` if it is one of :data:`ORIENTATION_FRAMES`, else ValueError naming `where`."""
+    if frame not in ORIENTATION_FRAMES:
+        raise ValueError(f"{where} must be one of {', '.join(ORIENTATION_FRAMES)}, got {frame!r}")
+    return frame
+
+
+def change_phi_frame(phi: np.ndarray | float, position_cam: np.ndarray, source: str, target: str) -> np.ndarray:
+    """Azimuth(s) in orientation frame `source` -> frame `target` (:data:`ORIENTATION_FRAMES`).
+
+    `position_cam` (..., 3) is any camera-frame point on each person's viewing ray: the hip, or
+    :func:`pixel_ray` of the hip pixel. The one conversion between the frames: training targets go from the
+    camera frame into a model's frame, its predictions back to the camera frame.
+    """
+    check_orientation_frame(source, "source frame")
+    check_orientation_frame(target, "target frame")
+    if source == target:
+        return np.asarray(phi, dtype=np.float64)
+    if target == "allocentric":
+        return camera_to_allocentric_phi(phi, position_cam)
+    return allocentric_to_camera_phi(phi, position_cam)
+
+
 def pixel_ray(pixels: np.ndarray, K: np.ndarray) -> np.ndarray:
     """A camera-frame point (depth 1) on the viewing ray through each pixel (..., 2); K (3, 3) or (..., 3, 3).
 

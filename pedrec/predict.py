@@ -24,16 +24,16 @@ from typing import Any
 
 import numpy as np
 
-from pedrec.eval.decode import Predictions, allocentric_to_camera, hip_rays
-from pedrec.eval.inference import Predictor, predict_image_boxes
-from pedrec.eval.report import write_json
+from pedrec.atomic import atomic_write_json
+from pedrec.eval.decode import Predictions
+from pedrec.eval.inference import Predictor, predict_image_boxes, predictor_frame
 from pedrec.geometry import intrinsics_from_fovy
 from pedrec.skeleton import JOINT_NAMES
 
 IMAGE_SUFFIXES: tuple[str, ...] = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
 VIDEO_SUFFIXES: tuple[str, ...] = (".mp4", ".avi", ".mov", ".mkv", ".webm")
 PERSON_CATEGORY = 1
-#: Vertical field of view assumed for an allocentric checkpoint's camera-frame phi when none is given.
+#: Vertical field of view assumed for a non-camera-frame checkpoint's camera-frame phi when none is given.
 DEFAULT_FOVY_DEG = 55.0
 
 Detector = Callable[[np.ndarray], Any]
@@ -144,7 +144,7 @@ def _detect(detector: Detector, image: np.ndarray, where: str) -> list[list[floa
 def person_records(pred: Predictions, boxes: list[list[float]]) -> list[dict[str, Any]]:
     """Per-person JSON entries: box, 2D (x, y, visibility), 3D mm, visibility and body/head angles.
 
-    ``phi_confidence`` (0 to 1; NaN if unknown, null once written by ``write_json``) is how sharp the network's phi
+    ``phi_confidence`` (0 to 1; NaN if unknown, null once written to JSON) is how sharp the network's phi
     distribution was.
     """
     out = []
@@ -206,16 +206,15 @@ def run_predict(
     batch_size: int = 32,
     draw: bool = True,
     threshold: float = 0.5,
-    orientation_frame: str = "camera",
     fovy_deg: float = DEFAULT_FOVY_DEG,
 ) -> dict[str, Any]:
     """Predict every person of an image, a folder of images or a video; returns the summary (also summary.json).
 
     Writes ``<stem>.json`` (+ ``<stem>.png`` annotated) per image, or ``<stem>.json`` with one entry per frame
     (+ ``<stem>_annotated.mp4``) for a video. persons_per_second counts crop + model time only;
-    wall_persons_per_second includes decoding, drawing and writing. An allocentric checkpoint's phi is turned
-    into the camera frame through the predicted hip pixel and a centred pinhole with vertical field of view
-    `fovy_deg` (the camera's, when known).
+    wall_persons_per_second includes decoding, drawing and writing. Phi is in the camera frame: the predictor
+    turns an allocentric checkpoint's phi there through the predicted hip pixel and a centred pinhole with
+    vertical field of view `fovy_deg` (the camera's, when known).
     """
     from pedrec.draw import annotate_image, write_image
 
@@ -225,17 +224,16 @@ def run_predict(
     out.mkdir(parents=True, exist_ok=True)
     files = _input_files(src)
     root = src if src.is_dir() else src.parent
+    frame = predictor_frame(predictor)
     n_persons, n_images, model_seconds = 0, 0, 0.0
     t_start = time.perf_counter()
 
     def infer(image: np.ndarray, bxs: list[list[float]]) -> Predictions:
         nonlocal model_seconds, n_persons
         t0 = time.perf_counter()
-        pred = predict_image_boxes(predictor, image, [b[:4] for b in bxs], flip_test, batch_size) if bxs else \
-            Predictions.concatenate([])
-        if orientation_frame == "allocentric" and bxs:
-            h, w = image.shape[:2]
-            pred = allocentric_to_camera(pred, hip_rays(pred, intrinsics_from_fovy(w, h, fovy_deg)))
+        h, w = image.shape[:2]
+        pred = predict_image_boxes(predictor, image, [b[:4] for b in bxs], flip_test, batch_size,
+                                   K=intrinsics_from_fovy(w, h, fovy_deg)) if bxs else Predictions.concatenate([])
         model_seconds += time.perf_counter() - t0
         n_persons += len(bxs)
         return pred
@@ -275,7 +273,8 @@ def run_predict(
             if writer is not None:
                 os.replace(tmp_video, video_out)
                 outputs.append(str(video_out))
-            write_json(out / f"{stem}.json", {"video": str(path), "joint_names": list(JOINT_NAMES), "frames": frames})
+            atomic_write_json(out / f"{stem}.json", {"video": str(path), "joint_names": list(JOINT_NAMES),
+                                                     "frames": frames}, nan_as_null=True)
             continue
         from pedrec.dataset.files import ImageFile
 
@@ -284,8 +283,9 @@ def run_predict(
         pred = infer(image, bxs)
         n_images += 1
         h, w = image.shape[:2]
-        write_json(out / f"{stem}.json", {"image": str(path), "width": w, "height": h,
-                                          "joint_names": list(JOINT_NAMES), "persons": person_records(pred, bxs)})
+        atomic_write_json(out / f"{stem}.json", {"image": str(path), "width": w, "height": h,
+                                                 "joint_names": list(JOINT_NAMES),
+                                                 "persons": person_records(pred, bxs)}, nan_as_null=True)
         if draw:
             png = out / f"{stem}.png"
             write_image(str(png), annotated(image, bxs, pred))
@@ -293,11 +293,11 @@ def run_predict(
     wall = time.perf_counter() - t_start
     summary = {
         "input": str(src), "images": n_images, "persons": n_persons, "flip_test": bool(flip_test),
-        "orientation_frame": orientation_frame, "fovy_deg": fovy_deg if orientation_frame == "allocentric" else None,
+        "orientation_frame": frame, "fovy_deg": fovy_deg if frame != "camera" else None,
         "model_seconds": model_seconds, "wall_seconds": wall,
         "persons_per_second": n_persons / model_seconds if model_seconds > 0 else None,
         "wall_persons_per_second": n_persons / wall if wall > 0 else None,
         "annotated": outputs,
     }
-    write_json(out / "summary.json", summary)
+    atomic_write_json(out / "summary.json", summary, nan_as_null=True)
     return summary

@@ -16,11 +16,12 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from pedrec.atomic import atomic_write
 from pedrec.dataset.imageio import encode_image
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import project
 from pedrec.skeleton import JOINT_COLORS, JOINT_INDEX, LIMB_COLORS, LIMBS, ROOT_JOINT
-from simgen.export.common import atomic_write_bytes, open_dataset
+from simgen.export.common import open_dataset
 
 BODY_ARROW_MM = 600.0
 HEAD_ARROW_MM = 350.0
@@ -224,5 +225,5 @@ def show(root: str | os.PathLike, index: int, out: str | os.PathLike, scale: flo
     finally:
         reader.close()
     fmt = "jpg" if out.suffix.lower() in (".jpg", ".jpeg") else "png"
-    atomic_write_bytes(out, encode_image(img, fmt))
+    atomic_write(out, encode_image(img, fmt))
     return out

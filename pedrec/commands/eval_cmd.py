@@ -9,19 +9,15 @@ from __future__ import annotations
 import argparse
 
 from pedrec.cli_common import CliError
+from pedrec.commands.predictor_options import add_predictor_options, check_predictor_options, load_args_predictor
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("eval", help="evaluate a checkpoint on a dataset (metrics.json, report.md)")
-    p.add_argument("--checkpoint", required=True, help="checkpoint written by pedrec.nn.checkpoint.save")
+    add_predictor_options(p)
     p.add_argument("--data", metavar="SPEC", help="dataset spec: a PedRec dataset dir, coco:ANN.json[:IMAGES]"
                    "[,mebow=FILE], h36m:ROOT[,split=test], tud:DIR, real_persons:persons.json")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--flip-test", action="store_true", help="average with the prediction of the flipped crop")
-    p.add_argument("--batch-size", type=int, default=32, help="crops per forward pass (default 32)")
-    p.add_argument("--bf16", action="store_true", help="bfloat16 autocast (fast on CPUs with AMX)")
-    p.add_argument("--device", default="cpu", help="torch device (default cpu)")
-    p.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
     p.add_argument("--workers", type=int, default=0, help="threads decoding and cropping the next batch (default 0)")
     p.add_argument("--limit", type=int, default=None, help="evaluate only the first N samples")
     p.add_argument("--sim2real", metavar="DATA_DIR", help="also run the sim-to-real check on DATA_DIR "
@@ -31,16 +27,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pedrec.eval.inference import set_threads
-
     if args.data is None and args.sim2real is None:
         raise CliError("give --data SPEC and/or --sim2real DATA_DIR")
-    if args.batch_size < 1:
-        raise CliError(f"--batch-size must be >= 1, got {args.batch_size}")
     if args.limit is not None and args.limit < 1:
         raise CliError(f"--limit must be >= 1, got {args.limit}")
-    if args.threads is not None:
-        set_threads(args.threads)
+    check_predictor_options(args)
     if args.data is not None:
         from pedrec.eval.evaluate import evaluate
 
@@ -53,11 +44,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"evaluated {result.info['n']} persons ({result.info['persons_per_second'] or 0:.1f} persons/s): {shown}")
         print(f"wrote {args.out}/metrics.json, report.md, predictions.npz")
     if args.sim2real is not None:
-        from pedrec.eval.inference import load_predictor
         from pedrec.eval.sim2real import sim2real_check
 
-        predictor, _ = load_predictor(args.checkpoint, device=args.device, bf16=args.bf16)
-        r = sim2real_check(predictor, args.sim2real, args.out, flip_test=args.flip_test, batch_size=args.batch_size)
+        r = sim2real_check(load_args_predictor(args), args.sim2real, args.out, flip_test=args.flip_test,
+                           batch_size=args.batch_size)
         print(f"sim2real: real_2d_ap={r['real_2d_ap']:.4f} real_pck02={r['real_pck02']:.4f} "
               f"({r['n_coco_sample']} + {r['n_real_persons']} persons); contact sheet {r['contact_sheet']}")
     return 0

@@ -5,22 +5,18 @@ from __future__ import annotations
 import argparse
 
 from pedrec.cli_common import CliError
+from pedrec.commands.predictor_options import add_predictor_options, check_predictor_options, load_args_predictor
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("predict", help="predict persons in an image, a folder of images or a video")
     p.add_argument("input", help="an image, a folder of images or a video file")
-    p.add_argument("--checkpoint", required=True, help="checkpoint written by pedrec.nn.checkpoint.save")
+    add_predictor_options(p)
     p.add_argument("--boxes", metavar="JSON", help="person boxes: COCO detection results, a COCO annotation file "
                    "or a persons.json")
     p.add_argument("--detector", metavar="MODULE:FUNCTION", help="detector hook: function(rgb image) -> "
                    "[[x, y, w, h(, score)], ...]")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--flip-test", action="store_true", help="average with the prediction of the flipped crop")
-    p.add_argument("--batch-size", type=int, default=32, help="crops per forward pass (default 32)")
-    p.add_argument("--bf16", action="store_true", help="bfloat16 autocast")
-    p.add_argument("--device", default="cpu", help="torch device (default cpu)")
-    p.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
     p.add_argument("--threshold", type=float, default=0.5, help="draw joints with visibility >= this (default 0.5)")
     p.add_argument("--no-draw", action="store_true", help="write JSON only")
     p.add_argument("--fovy", type=float, default=None, metavar="DEG",
@@ -30,25 +26,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pedrec.eval.evaluate import orientation_frame_of
-    from pedrec.eval.inference import load_predictor, set_threads
     from pedrec.predict import DEFAULT_FOVY_DEG, load_boxes, load_detector, run_predict
 
     if (args.boxes is None) == (args.detector is None):
         raise CliError("give exactly one of --boxes JSON or --detector MODULE:FUNCTION")
-    if args.batch_size < 1:
-        raise CliError(f"--batch-size must be >= 1, got {args.batch_size}")
-    if args.threads is not None:
-        set_threads(args.threads)
+    check_predictor_options(args)
     boxes = load_boxes(args.boxes) if args.boxes else None
     detector = load_detector(args.detector) if args.detector else None
     if args.fovy is not None and not 1.0 <= args.fovy <= 179.0:
         raise CliError(f"--fovy must be in [1, 179] degrees, got {args.fovy}")
-    predictor, extra = load_predictor(args.checkpoint, device=args.device, bf16=args.bf16)
-    s = run_predict(predictor, args.input, args.out, boxes=boxes, detector=detector, flip_test=args.flip_test,
-                    batch_size=args.batch_size, draw=not args.no_draw, threshold=args.threshold,
-                    orientation_frame=orientation_frame_of(extra),
-                    fovy_deg=DEFAULT_FOVY_DEG if args.fovy is None else args.fovy)
+    s = run_predict(load_args_predictor(args), args.input, args.out, boxes=boxes, detector=detector,
+                    flip_test=args.flip_test, batch_size=args.batch_size, draw=not args.no_draw,
+                    threshold=args.threshold, fovy_deg=DEFAULT_FOVY_DEG if args.fovy is None else args.fovy)
     pps = s["persons_per_second"]
     print(f"{s['persons']} persons in {s['images']} images: {pps or 0:.1f} persons/s (crop + model), "
           f"{s['wall_persons_per_second'] or 0:.1f} persons/s overall; wrote {args.out}")

@@ -10,7 +10,8 @@ Format: ``[NAME=][KIND:]PATH[:IMAGES][,key=value...]``
 - ``real_persons:persons.json``: the real-photo check set.
 
 KIND may be left out for a PedRec directory and for JSON files whose content tells the kind (a JSON list
-is a persons.json, an object with ``annotations`` a COCO file). Torch-free.
+is a persons.json, an object with ``annotations`` a COCO file). The kinds, their options and their readers
+live in :mod:`pedrec.dataset.kinds` (shared with the training config and `simgen stats`). Torch-free.
 """
 
 from __future__ import annotations
@@ -21,18 +22,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from pedrec.dataset.kinds import KIND_NAMES, check_options, dataset_kind, open_kind
 from pedrec.dataset.sample import Sample
-
-KINDS: tuple[str, ...] = ("pedrec", "coco", "mebow", "real_persons", "h36m", "tud")
-#: Options each kind accepts after the path (``,key=value``).
-KIND_OPTIONS: dict[str, tuple[str, ...]] = {
-    "pedrec": (),
-    "coco": ("mebow", "require_orientation", "min_keypoints"),
-    "mebow": ("coco",),
-    "real_persons": (),
-    "h36m": ("split", "fps", "subsample", "subjects"),
-    "tud": ("split",),
-}
 
 
 @dataclass
@@ -48,6 +39,7 @@ class DatasetSpec:
 
 
 _MEBOW_KEY = re.compile(r"\d+_\d+")  # "<image_id>_<annotation_id>"
+_KIND_WORD = re.compile(r"[a-z][a-z0-9_]*")  # what a KIND: prefix looks like
 
 
 def detect_kind(path: Path) -> str:
@@ -62,7 +54,7 @@ def detect_kind(path: Path) -> str:
     if not path.is_file():
         raise FileNotFoundError(f"dataset not found: {path}")
     if path.suffix.lower() != ".json":
-        raise ValueError(f"{path}: cannot tell the dataset kind; prefix it with one of {', '.join(KINDS)}")
+        raise ValueError(f"{path}: cannot tell the dataset kind; prefix it with one of {', '.join(KIND_NAMES)}")
     with open(path, encoding="utf-8", errors="replace") as f:
         head = f.read(1 << 16).lstrip()
     if head.startswith("["):
@@ -104,80 +96,21 @@ def parse_spec(spec: str) -> DatasetSpec:
         options[key.strip()] = value.strip()
     kind = None
     first, sep, rest = body.partition(":")
-    if sep and first in KINDS:
+    if sep and first in KIND_NAMES:
         kind, body = first, rest
+    elif sep and _KIND_WORD.fullmatch(first) and not Path(body).exists():
+        dataset_kind(first)  # raises: an unknown kind, listing the known ones
     images = None
     if kind == "coco" and ":" in body:
         body, images_text = body.split(":", 1)
         images = Path(images_text)
     path = Path(body)
     kind = kind or detect_kind(path)
-    bad = sorted(set(options) - set(KIND_OPTIONS[kind]))
-    if bad:
-        allowed = ", ".join(KIND_OPTIONS[kind]) or "none"
-        raise ValueError(f"dataset spec {spec!r}: unknown option(s) {bad} for kind {kind!r} (allowed: {allowed})")
+    check_options(kind, options, f"dataset spec {spec!r}")
     return DatasetSpec(kind=kind, path=path, images=images, name=name, options=options, text=spec)
 
 
-def _int_option(spec: DatasetSpec, key: str, default: int) -> int:
-    value = spec.options.get(key)
-    if value is None:
-        return default
-    try:
-        return int(value)
-    except ValueError:
-        raise ValueError(f"dataset spec {spec.text!r}: option {key}={value!r} is not an integer") from None
-
-
 def open_samples(spec: str | DatasetSpec) -> tuple[Sequence[Sample], DatasetSpec]:
-    """Open a dataset spec -> (a sequence of Samples, the parsed spec)."""
+    """Open a dataset spec -> (a sequence of Samples, the parsed spec), through :mod:`pedrec.dataset.kinds`."""
     s = parse_spec(spec) if isinstance(spec, str) else spec
-    if s.kind == "pedrec":
-        from pedrec.dataset.reader import DatasetReader
-
-        return DatasetReader(s.path), s
-    if s.kind in ("coco", "mebow"):
-        from pedrec.dataset.coco import CocoKeypoints
-
-        if s.kind == "mebow":
-            if "coco" not in s.options:
-                raise ValueError(f"dataset spec {s.text!r}: a MEBOW file needs ,coco=ANN.json (its COCO annotations)")
-            ann, orient = Path(s.options["coco"]), s.path
-            require = True
-        else:
-            ann, orient = s.path, s.options.get("mebow")
-            require = bool(_int_option(s, "require_orientation", 0))
-        images = s.images or ann.parent
-        ds = CocoKeypoints(
-            ann,
-            images,
-            orientations=orient,
-            require_orientation=require,
-            min_keypoints=_int_option(s, "min_keypoints", 1),
-        )
-        return ds, s
-    if s.kind == "real_persons":
-        from pedrec.dataset.real_persons import RealPersons
-
-        return RealPersons(s.path), s
-    if s.kind == "h36m":
-        return _open_h36m(s), s
-    if s.kind == "tud":
-        from pedrec.dataset.tud import TudMultiview
-
-        return TudMultiview(s.path, split=s.options.get("split", "test")), s
-    raise ValueError(f"unknown dataset kind {s.kind!r}; expected one of {', '.join(KINDS)}")
-
-
-def _open_h36m(s: DatasetSpec) -> Sequence[Sample]:
-    """H36M from a root folder (split/fps options) or one annotation npz; cameras.pkl is optional."""
-    from pedrec.dataset.h36m import H36M
-
-    subjects = s.options.get("subjects")
-    return H36M.open(
-        s.path,
-        split=s.options.get("split", "test"),
-        fps=_int_option(s, "fps", 10),
-        subsample=_int_option(s, "subsample", 1),
-        subjects=subjects.split("+") if subjects else None,
-    )
+    return open_kind(s.kind, s.path, s.images, s.options), s

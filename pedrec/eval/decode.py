@@ -10,17 +10,20 @@ Flip test: a horizontally flipped crop (affine with ``flip=True``) shows a mirro
 crop pixels back to the unflipped image. :func:`merge_flip` averages the two predictions, except phi: that comes
 from the view whose phi distribution is sharper (``phi_confidence``), because two angles that disagree average to
 one between them that neither view predicted.
+
+Orientation frame: a model trained in the allocentric frame predicts ray-relative phi; :func:`to_camera_frame`
+is the one way out, turning it into camera-frame phi through each person's viewing ray (:func:`viewing_rays`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from pedrec.codecs import decode_joints_2d, decode_joints_3d, decode_orientation
 from pedrec.geometry import (
-    allocentric_to_camera_phi,
+    change_phi_frame,
     flip_joint_flags,
     flip_joints_3d,
     flip_orientation,
@@ -41,8 +44,10 @@ class Predictions:
     """Decoded predictions of N person crops.
 
     joints_2d (N, 26, 2) full-image px; joints_3d (N, 26, 3) hip-relative mm (camera axes);
-    visibility (N, 26) in [0, 1]; body / head (N, 2) [theta, phi] degrees;
-    phi_confidence (N, 2) [body, head] in [0, 1] (see :data:`PHI_CONFIDENCE_KEY`), NaN when the predictor gave none.
+    visibility (N, 26) in [0, 1]; body / head (N, 2) [theta, phi] degrees, camera frame once past
+    :func:`to_camera_frame`; phi_confidence (N, 2) [body, head] in [0, 1] (see :data:`PHI_CONFIDENCE_KEY`), NaN
+    when the predictor gave none; model_phi (N, 2) [body, head] phi in the model's own orientation frame, when
+    asked for (else None).
     """
 
     joints_2d: np.ndarray
@@ -51,6 +56,7 @@ class Predictions:
     body: np.ndarray
     head: np.ndarray
     phi_confidence: np.ndarray | None = None
+    model_phi: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.phi_confidence is None:
@@ -67,11 +73,16 @@ class Predictions:
                 np.zeros((0, NUM_JOINTS, 2)), np.zeros((0, NUM_JOINTS, 3)), np.zeros((0, NUM_JOINTS)),
                 np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)),
             )
-        return Predictions(**{f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Predictions)})
+        out = {}
+        for f in fields(Predictions):
+            values = [getattr(p, f.name) for p in parts]
+            out[f.name] = None if any(v is None for v in values) else np.concatenate(values)
+        return Predictions(**out)
 
     def take(self, index: np.ndarray | slice) -> Predictions:
         """A subset of the persons."""
-        return Predictions(**{f.name: getattr(self, f.name)[index] for f in fields(Predictions)})
+        return Predictions(**{f.name: None if getattr(self, f.name) is None else getattr(self, f.name)[index]
+                              for f in fields(Predictions)})
 
 
 def _check_raw(raw: dict[str, np.ndarray]) -> int:
@@ -177,15 +188,34 @@ def hip_rays(pred: Predictions, K: np.ndarray) -> np.ndarray:
     return pixel_ray(pred.joints_2d[:, ROOT_JOINT], K)
 
 
-def allocentric_to_camera(pred: Predictions, rays: np.ndarray, where: np.ndarray | None = None) -> Predictions:
-    """An allocentric model's predictions with body and head phi turned into the camera frame.
+def viewing_rays(pred: Predictions, K: np.ndarray, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(N, 3) camera-frame points on each person's viewing ray and (N,) whether it goes through the hip pixel.
 
-    `rays` (N, 3) are camera-frame points on each person's viewing ray: :func:`hip_rays` at inference time.
-    Rows outside `where` (N,) keep their phi.
+    Where the intrinsics K (N, 3, 3) are known the ray goes through the predicted hip pixel (what inference has),
+    else through the known hip position (N, 3); rows with neither (NaN inputs) are NaN.
     """
-    rows = np.ones(len(pred), bool) if where is None else np.asarray(where, bool)
-    rays = np.asarray(rays)[rows]
-    body, head = pred.body.copy(), pred.head.copy()
-    for arr in (body, head):
-        arr[rows, 1] = allocentric_to_camera_phi(arr[rows, 1], rays)
-    return Predictions(pred.joints_2d, pred.joints_3d, pred.visibility, body, head, pred.phi_confidence)
+    K, positions = np.asarray(K, np.float64), np.asarray(positions, np.float64)
+    has_k = np.all(np.isfinite(K.reshape(len(K), -1)), axis=1) & np.all(
+        np.isfinite(pred.joints_2d[:, ROOT_JOINT]), axis=1)
+    rays = np.where(np.all(np.isfinite(positions), axis=1)[:, None], positions, np.nan)
+    if has_k.any():
+        rays[has_k] = hip_rays(pred.take(has_k), K[has_k])
+    return rays, has_k
+
+
+def to_camera_frame(pred: Predictions, frame: str, rays: np.ndarray, keep_model_phi: bool = False) -> Predictions:
+    """Predictions of a model trained in orientation `frame` with body and head phi in the camera frame.
+
+    `rays` (N, 3) are camera-frame points on each person's viewing ray (:func:`viewing_rays`); rows without a
+    finite ray keep the model's phi, as the training targets of such samples stayed in the camera frame. With
+    `keep_model_phi` the model's own phi is kept in ``model_phi``.
+    """
+    model_phi = np.stack([pred.body[:, 1], pred.head[:, 1]], axis=-1) if keep_model_phi else None
+    body, head = pred.body, pred.head
+    if frame != "camera" and len(pred):
+        rows = np.all(np.isfinite(np.asarray(rays, np.float64)), axis=1)
+        r = np.asarray(rays)[rows]
+        body, head = body.copy(), head.copy()
+        for arr in (body, head):
+            arr[rows, 1] = change_phi_frame(arr[rows, 1], r, frame, "camera")
+    return replace(pred, body=body, head=head, model_phi=model_phi)

@@ -6,13 +6,13 @@ orientation on samples with the label; PCK and visibility accuracy where 2D / vi
 COCO keypoint AP (pycocotools, GT boxes) for COCO files and for any 2D-labelled set through a COCO-style
 ground truth built from the samples (area = box w x h where no segment area exists).
 
-Orientation frame: a checkpoint trained on allocentric (ray-relative) phi, flagged by
-``extra["train_config"]["orientation_frame"] == "allocentric"`` (or ``extra["orientation_frame"]``), predicts
-allocentric phi; it is converted back to the camera frame before scoring, as it would be at inference time:
-through the viewing ray of the *predicted* hip pixel and the image's intrinsics K (pedrec.geometry.pixel_ray).
-Samples without K use the ray through the GT hip position; samples with neither keep the prediction as it is,
-as the trainer (pedrec.train.data.to_frame) keeps their camera-frame labels. The allocentric scores are
-reported beside.
+Orientation frame: the predictor returns camera-frame phi whatever frame its model learnt
+(``model_config.orientation_frame``, :mod:`pedrec.eval.inference`): a model trained on allocentric
+(ray-relative) phi is turned back to the camera frame as at inference time, through the viewing ray of the
+*predicted* hip pixel and the image's intrinsics K (:func:`pedrec.eval.decode.viewing_rays`). Samples without K
+use the ray through the GT hip position; samples with neither keep the prediction as it is, as training
+(:func:`pedrec.transforms.augment.to_model_frame`) keeps their camera-frame labels. For such a model the scores
+in its own frame are reported beside (``<frame>_body_phi_mae``, ...), on the samples with a known hip.
 """
 
 from __future__ import annotations
@@ -20,88 +20,17 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from pedrec.eval.breakdown import action_breakdown, distance_breakdown
-from pedrec.eval.decode import Predictions, allocentric_to_camera, hip_rays
-from pedrec.eval.inference import Predictor, predict_samples
-from pedrec.eval.summary import metrics_dict, per_sample_errors
-from pedrec.geometry import camera_to_allocentric_phi
-from pedrec.skeleton import NUM_JOINTS, ROOT_JOINT
-
-ORIENTATION_FRAMES: tuple[str, ...] = ("camera", "allocentric")
-
-
-@dataclass
-class GroundTruth:
-    """Labels of the evaluated samples, stacked (N first)."""
-
-    joints_2d: np.ndarray
-    joints_2d_valid: np.ndarray
-    joints_3d: np.ndarray
-    joints_3d_valid: np.ndarray
-    visibility: np.ndarray
-    visibility_supported: np.ndarray
-    body: np.ndarray
-    head: np.ndarray
-    has_body_theta: np.ndarray
-    has_body_phi: np.ndarray
-    has_head_theta: np.ndarray
-    has_head_phi: np.ndarray
-    position: np.ndarray  # (N, 3) GT hip position mm, camera frame (NaN where unknown)
-    position_known: np.ndarray  # (N,) the GT hip position exists
-    K: np.ndarray  # (N, 3, 3) image intrinsics (NaN where unknown)
-    bbox: np.ndarray
-    actions: np.ndarray
-    keys: np.ndarray
-    annotation_ids: np.ndarray  # COCO annotation id or -1
-    image_names: np.ndarray
-
-
-class _Collector:
-    """Gathers a sample's labels while the predictor pass reads it (one pass over the dataset)."""
-
-    def __init__(self) -> None:
-        self.rows: dict[str, list] = {k: [] for k in GroundTruth.__dataclass_fields__}
-
-    def __call__(self, s: Any) -> None:
-        r = self.rows
-        r["joints_2d"].append(np.asarray(s.joints_2d, np.float64)[:, :2])
-        r["joints_2d_valid"].append(np.asarray(s.joints_2d_valid, bool))
-        r["joints_3d"].append(np.asarray(s.joints_3d, np.float64))
-        r["joints_3d_valid"].append(np.asarray(s.joints_3d_valid, bool))
-        r["visibility"].append(np.asarray(s.visibility, bool))
-        r["visibility_supported"].append(np.asarray(s.visibility_supported, bool))
-        r["body"].append(np.asarray(s.body_orientation, np.float64))
-        r["head"].append(np.asarray(s.head_orientation, np.float64))
-        for k in ("has_body_theta", "has_body_phi", "has_head_theta", "has_head_phi"):
-            r[k].append(bool(getattr(s, k)))
-        known = s.env_position is not None
-        r["position"].append(np.asarray(s.env_position, np.float64) if known else np.full(3, np.nan))
-        r["position_known"].append(known)
-        r["K"].append(np.asarray(s.K, np.float64) if getattr(s, "K", None) is not None else np.full((3, 3), np.nan))
-        r["bbox"].append(np.asarray(s.bbox, np.float64))
-        r["actions"].append(str(s.action))
-        r["keys"].append(str(s.key))
-        r["annotation_ids"].append(int(s.meta.get("annotation_id", -1)))
-        r["image_names"].append(str(s.meta.get("file_name", s.meta.get("image", ""))))
-
-    def result(self) -> GroundTruth:
-        out = {}
-        for k, v in self.rows.items():
-            if k in ("actions", "keys", "image_names"):
-                out[k] = np.asarray(v, dtype=str)
-            elif not v:
-                shapes = {"joints_2d": (0, NUM_JOINTS, 2), "joints_3d": (0, NUM_JOINTS, 3), "body": (0, 2),
-                          "head": (0, 2), "position": (0, 3), "bbox": (0, 4), "K": (0, 3, 3)}
-                out[k] = np.zeros(shapes.get(k, (0, NUM_JOINTS) if "valid" in k or "visib" in k else (0,)))
-            else:
-                out[k] = np.stack(v) if isinstance(v[0], np.ndarray) else np.asarray(v)
-        return GroundTruth(**out)
+from pedrec.eval.decode import Predictions, viewing_rays
+from pedrec.eval.inference import Predictor, predict_samples, predictor_frame
+from pedrec.eval.labels import GroundTruth, LabelCollector
+from pedrec.eval.summary import metrics_dict, orientation_summary, per_sample_errors
 
 
 @dataclass
@@ -113,25 +42,8 @@ class EvalResult:
     gt: GroundTruth
     tables: dict[str, list[dict]] = field(default_factory=dict)
     info: dict[str, Any] = field(default_factory=dict)
-    #: an allocentric model's raw (allocentric) body and head phi before conversion, else None
-    allocentric: tuple[np.ndarray, np.ndarray] | None = None
-
-
-def orientation_frame_of(extra: dict[str, Any] | None) -> str:
-    """The orientation frame a checkpoint was trained on ('camera' unless its extra says 'allocentric').
-
-    Looked up in extra["config"] (pedrec.train's TrainConfig dict), extra["train_config"], then extra itself.
-    """
-    extra = extra or {}
-    frame = None
-    for key in ("config", "train_config"):
-        cfg = extra.get(key)
-        if frame is None and isinstance(cfg, dict):
-            frame = cfg.get("orientation_frame")
-    frame = frame or extra.get("orientation_frame") or "camera"
-    if frame not in ORIENTATION_FRAMES:
-        raise ValueError(f"checkpoint orientation_frame {frame!r} is not one of {ORIENTATION_FRAMES}")
-    return str(frame)
+    #: the orientation frame of the model (its own phi is in predictions.model_phi when not "camera")
+    orientation_frame: str = "camera"
 
 
 def joint_set_for(kind: str) -> str:
@@ -192,25 +104,18 @@ def coco_keypoints(pred: Predictions, rows: Sequence[int]) -> np.ndarray:
     return np.concatenate([pred.joints_2d[idx, :17], pred.visibility[idx, :17, None]], axis=-1)
 
 
-def conversion_rays(pred: Predictions, gt: GroundTruth) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Viewing rays for allocentric -> camera phi: (N, 3) rays, has_K (N,), has_ray (N,).
+def model_frame_metrics(pred: Predictions, gt: GroundTruth, frame: str) -> dict[str, Any]:
+    """``<frame>_{body,head}_phi_*``: phi scored in the model's own frame (``model_phi``), on the samples whose
+    labels could be turned into it (known hip position)."""
+    known = gt.position_known.astype(bool)
 
-    Where K is known the ray goes through the predicted hip pixel (what inference has), else through the GT
-    hip position; rows with neither are NaN.
-    """
-    has_k = np.all(np.isfinite(gt.K.reshape(len(gt.K), -1)), axis=1) & np.all(
-        np.isfinite(pred.joints_2d[:, ROOT_JOINT]), axis=1)
-    rays = np.where(np.all(np.isfinite(gt.position), axis=1)[:, None], gt.position, np.nan)
-    if has_k.any():
-        rays[has_k] = hip_rays(pred.take(has_k), gt.K[has_k])
-    return rays, has_k, np.all(np.isfinite(rays), axis=1)
+    def own(angles: np.ndarray, phi: np.ndarray) -> np.ndarray:
+        return np.stack([angles[:, 0], phi], axis=-1)
 
-
-def _to_camera(pred: Predictions, gt: GroundTruth) -> tuple[Predictions, tuple[np.ndarray, np.ndarray], int]:
-    """Allocentric phi predictions -> camera frame (see :func:`conversion_rays`); also how many used K."""
-    rays, has_k, known = conversion_rays(pred, gt)
-    out = allocentric_to_camera(pred, rays, known)
-    return out, (pred.body[:, 1].copy(), pred.head[:, 1].copy()), int(has_k.sum())
+    p = replace(pred, body=own(pred.body, pred.model_phi[:, 0]), head=own(pred.head, pred.model_phi[:, 1]))
+    g = replace(gt, body=own(gt.body, gt.model_phi[:, 0]), head=own(gt.head, gt.model_phi[:, 1]),
+                has_body_phi=gt.has_body_phi & known, has_head_phi=gt.has_head_phi & known)
+    return {f"{frame}_{k}": v for k, v in orientation_summary(p, g).items() if "_phi_" in k}
 
 
 def score(
@@ -218,18 +123,14 @@ def score(
     gt: GroundTruth,
     kind: str,
     coco_annotation_file: str | Path | None = None,
-    allocentric: tuple[np.ndarray, np.ndarray] | None = None,
+    frame: str = "camera",
 ) -> tuple[dict[str, Any], dict[str, list[dict]]]:
-    """metrics.json contents and the breakdown tables of camera-frame predictions against the labels."""
+    """metrics.json contents and the breakdown tables of camera-frame predictions against the labels.
+
+    For a model of another orientation `frame` (``pred.model_phi`` set) the scores in that frame come beside.
+    """
     joint_set = joint_set_for(kind)
     actions = gt.actions if np.any(gt.actions != "") else None
-    common = dict(
-        joints_3d_pred=pred.joints_3d, joints_3d_gt=gt.joints_3d, joints_3d_valid=gt.joints_3d_valid,
-        joint_set=joint_set,
-        body_pred=pred.body, body_gt=gt.body, body_theta_valid=gt.has_body_theta, body_phi_valid=gt.has_body_phi,
-        head_pred=pred.head, head_gt=gt.head, head_theta_valid=gt.has_head_theta, head_phi_valid=gt.has_head_phi,
-        joints_2d_pred=pred.joints_2d, joints_2d_gt=gt.joints_2d, joints_2d_valid=gt.joints_2d_valid,
-    )
     coco_gt, coco_kp, coco_ids = None, None, None
     if kind in ("coco", "mebow") and coco_annotation_file is not None:
         rows = [i for i in range(len(pred)) if gt.annotation_ids[i] >= 0 and gt.joints_2d_valid[i, :17].any()]
@@ -241,32 +142,14 @@ def score(
         coco_ids, coco_kp = [i + 1 for i in rows], coco_keypoints(pred, rows)
     if coco_kp is not None and len(coco_kp) == 0:
         coco_gt = coco_kp = coco_ids = None
-    metrics = metrics_dict(
-        **common, actions=actions,
-        visibility_pred=pred.visibility, visibility_gt=gt.visibility, visibility_supported=gt.visibility_supported,
-        coco_gt=coco_gt, coco_keypoints=coco_kp, coco_ann_ids=coco_ids,
-    )
+    metrics = metrics_dict(pred, gt, joint_set=joint_set, actions=actions, coco_gt=coco_gt, coco_keypoints=coco_kp,
+                           coco_ann_ids=coco_ids)
     metrics["joint_set"] = joint_set
     metrics["n"] = len(pred)
-    if allocentric is not None:
-        known = np.all(np.isfinite(gt.position), axis=1)
-        body_gt, head_gt = gt.body.copy(), gt.head.copy()
-        body_gt[known, 1] = camera_to_allocentric_phi(body_gt[known, 1], gt.position[known])
-        head_gt[known, 1] = camera_to_allocentric_phi(head_gt[known, 1], gt.position[known])
-        body_p = np.stack([pred.body[:, 0], allocentric[0]], axis=-1)
-        head_p = np.stack([pred.head[:, 0], allocentric[1]], axis=-1)
-        allo = metrics_dict(
-            body_pred=body_p, body_gt=body_gt, body_phi_valid=gt.has_body_phi & known,
-            body_theta_valid=np.zeros(len(pred), bool),
-            head_pred=head_p, head_gt=head_gt, head_phi_valid=gt.has_head_phi & known,
-            head_theta_valid=np.zeros(len(pred), bool),
-        )
-        for part in ("body", "head"):
-            for key, value in allo.items():
-                if key.startswith(f"{part}_phi_"):
-                    metrics[f"allocentric_{key}"] = value
+    if frame != "camera" and pred.model_phi is not None:
+        metrics.update(model_frame_metrics(pred, gt, frame))
     tables: dict[str, list[dict]] = {}
-    per = per_sample_errors(n=len(pred), **common)
+    per = per_sample_errors(pred, gt, joint_set=joint_set)
     if actions is not None:
         tables["action"] = action_breakdown(per, gt.actions)
     if len(pred) and gt.position_known.all():
@@ -281,17 +164,15 @@ def evaluate_samples(
     *,
     flip_test: bool = False,
     batch_size: int = 32,
-    orientation_frame: str = "camera",
     coco_annotation_file: str | Path | None = None,
     limit: int | None = None,
     progress: bool = True,
     workers: int = 0,
 ) -> EvalResult:
-    """Predict and score a sequence of Samples of dataset `kind` (see :mod:`pedrec.dataset.spec`)."""
-    if orientation_frame not in ORIENTATION_FRAMES:
-        raise ValueError(f"orientation_frame must be one of {ORIENTATION_FRAMES}, got {orientation_frame!r}")
+    """Predict and score a sequence of Samples of dataset `kind` (see :mod:`pedrec.dataset.kinds`)."""
+    frame = predictor_frame(predictor)
     n = len(samples) if limit is None else min(len(samples), int(limit))
-    collector = _Collector()
+    collector = LabelCollector(frame)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -301,24 +182,21 @@ def evaluate_samples(
     try:
         pred, predict_seconds = predict_samples(
             predictor, (samples[i] for i in range(n)), flip_test=flip_test, batch_size=batch_size,
-            on_sample=collector, progress=bar, workers=workers,
+            on_sample=collector, progress=bar, workers=workers, keep_model_phi=frame != "camera",
         )
     finally:
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - t0
     gt = collector.result()
-    allocentric, rays_from_pixels = None, 0
-    if orientation_frame == "allocentric":
-        pred, allocentric, rays_from_pixels = _to_camera(pred, gt)
-    metrics, tables = score(pred, gt, kind, coco_annotation_file, allocentric)
-    metrics["orientation_frame"] = orientation_frame
-    if allocentric is not None:
-        metrics["allocentric_rays_from_predicted_hip"] = rays_from_pixels
+    metrics, tables = score(pred, gt, kind, coco_annotation_file, frame)
+    metrics["orientation_frame"] = frame
+    if frame != "camera":
+        metrics[f"{frame}_rays_from_predicted_hip"] = int(viewing_rays(pred, gt.K, gt.position)[1].sum())
     metrics["flip_test"] = bool(flip_test)
     info = {"kind": kind, "n": n, "wall_seconds": wall, "predict_seconds": predict_seconds,
             "persons_per_second": n / wall if wall > 0 else None}
-    return EvalResult(metrics=metrics, predictions=pred, gt=gt, tables=tables, info=info, allocentric=allocentric)
+    return EvalResult(metrics=metrics, predictions=pred, gt=gt, tables=tables, info=info, orientation_frame=frame)
 
 
 def evaluate(
@@ -342,11 +220,10 @@ def evaluate(
     samples, spec = open_samples(data)
     if len(samples) == 0:
         raise ValueError(f"dataset {data!r} has no samples")
-    predictor, extra = load_predictor(str(checkpoint), device=device, bf16=bf16)
-    frame = orientation_frame_of(extra)
+    predictor, _ = load_predictor(str(checkpoint), device=device, bf16=bf16)
     coco_file = spec.path if spec.kind == "coco" else (spec.options.get("coco") if spec.kind == "mebow" else None)
     result = evaluate_samples(
-        predictor, samples, spec.kind, flip_test=flip_test, batch_size=batch_size, orientation_frame=frame,
+        predictor, samples, spec.kind, flip_test=flip_test, batch_size=batch_size,
         coco_annotation_file=coco_file, limit=limit, progress=progress, workers=workers,
     )
     result.info.update(checkpoint=str(checkpoint), data=data, device=device, bf16=bool(bf16),

@@ -2,8 +2,13 @@
 
 A *predictor* is any object with ``input_size`` (H, W) and ``__call__(images) -> raw`` where images are
 (B, 3, H, W) float32 ImageNet-normalised crops and raw is a dict of numpy arrays in the network's
-normalised units (``joints_2d``, ``joints_3d``, ``visibility``, ``orientation``). :class:`ModelPredictor`
-wraps a PedRecNet; tests plug in exact "oracle" predictors. Torch is imported only by ModelPredictor.
+normalised units (``joints_2d``, ``joints_3d``, ``visibility``, ``orientation``), and optionally
+``orientation_frame`` (the frame its phi is in; "camera" when absent). :class:`ModelPredictor` wraps a
+PedRecNet (its frame is the model config's); tests plug in exact "oracle" predictors. Torch is imported only
+by ModelPredictor.
+
+:func:`predict_image_boxes` and :func:`predict_samples` return camera-frame angles always
+(:func:`pedrec.eval.decode.to_camera_frame`), plus the model's own phi in ``model_phi`` when asked.
 """
 
 from __future__ import annotations
@@ -14,7 +19,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from pedrec.eval.decode import Predictions, decode_outputs, merge_flip
+from pedrec.eval.decode import Predictions, decode_outputs, hip_rays, merge_flip, to_camera_frame, viewing_rays
 from pedrec.transforms.augment import normalize_image
 from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, crop_affine, warp_image
 
@@ -23,6 +28,11 @@ class Predictor(Protocol):
     input_size: tuple[int, int]
 
     def __call__(self, images: np.ndarray) -> dict[str, np.ndarray]: ...
+
+
+def predictor_frame(predictor: Predictor) -> str:
+    """The orientation frame of a predictor's phi ("camera" unless it says otherwise)."""
+    return str(getattr(predictor, "orientation_frame", "camera"))
 
 
 class ModelPredictor:
@@ -35,6 +45,7 @@ class ModelPredictor:
         self.device = torch.device(device)
         self.model = model.to(self.device).eval()
         self.input_size = tuple(model.config.input_size)
+        self.orientation_frame = str(model.config.orientation_frame)
         self.bf16 = bool(bf16)
 
     def __call__(self, images: np.ndarray) -> dict[str, np.ndarray]:
@@ -99,9 +110,13 @@ def predict_crops(
 
 def predict_image_boxes(
     predictor: Predictor, image: np.ndarray, boxes: Sequence[Sequence[float]], flip_test: bool = False,
-    batch_size: int = 32,
+    batch_size: int = 32, K: np.ndarray | None = None, keep_model_phi: bool = False,
 ) -> Predictions:
-    """Predictions for person boxes (x, y, w, h) of one image."""
+    """Predictions for person boxes (x, y, w, h) of one image.
+
+    Camera-frame phi needs the image's intrinsics `K` (3, 3) for a model of another frame; without K its phi
+    stays in the model's frame. `keep_model_phi` also returns the model's own phi (``model_phi``).
+    """
     parts = []
     for start in range(0, len(boxes), batch_size):
         chunk = boxes[start : start + batch_size]
@@ -114,7 +129,9 @@ def predict_image_boxes(
             predict_crops(predictor, np.stack([c[0] for c in crops]), np.stack([c[1] for c in crops]), flip_test,
                           flipped)
         )
-    return Predictions.concatenate(parts)
+    pred = Predictions.concatenate(parts)
+    rays = hip_rays(pred, K) if K is not None else np.full((len(pred), 3), np.nan)
+    return to_camera_frame(pred, predictor_frame(predictor), rays, keep_model_phi)
 
 
 def _cached_image(sample: Any, cache: dict | None) -> np.ndarray:
@@ -152,10 +169,13 @@ def predict_samples(
     on_sample: Callable[[Any], None] | None = None,
     progress: Any = None,
     workers: int = 0,
+    keep_model_phi: bool = False,
 ) -> tuple[Predictions, float]:
     """Predict every Sample (its bbox on its image) in order -> (predictions, seconds spent predicting).
 
-    The seconds cover image decoding, cropping and the model, not reading the samples' labels.
+    Phi is in the camera frame, turned there through :func:`pedrec.eval.decode.viewing_rays` of each sample's
+    intrinsics or hip position (neither: it stays in the model's frame); `keep_model_phi` also returns the
+    model's own phi. The seconds cover image decoding, cropping and the model, not reading the samples' labels.
     `on_sample` sees each sample in order (to gather labels in one pass); `progress` is an optional
     tqdm-like object with ``update(n)``. With `workers` > 0, images of the next batch are decoded and
     cropped in that many threads while the model runs on the current one (OpenCV releases the GIL).
@@ -167,6 +187,23 @@ def predict_samples(
     parts: list[Predictions] = []
     cache: dict = {}
     seconds = 0.0
+    rays_of: list[tuple[np.ndarray, np.ndarray]] = []  # (K, hip position) of each sample, NaN where unknown
+
+    def seen(batch: list[Any]) -> None:
+        for s in batch:
+            if on_sample is not None:
+                on_sample(s)
+            K, hip = getattr(s, "K", None), getattr(s, "env_position", None)
+            rays_of.append((np.full((3, 3), np.nan) if K is None else np.asarray(K, np.float64),
+                            np.full(3, np.nan) if hip is None else np.asarray(hip, np.float64)))
+
+    def finish() -> Predictions:
+        pred = Predictions.concatenate(parts)
+        frame = predictor_frame(predictor)
+        if frame == "camera" or not rays_of:
+            return to_camera_frame(pred, frame, np.full((len(pred), 3), np.nan), keep_model_phi)
+        rays, _ = viewing_rays(pred, np.stack([k for k, _ in rays_of]), np.stack([h for _, h in rays_of]))
+        return to_camera_frame(pred, frame, rays, keep_model_phi)
 
     def run(prepared: list[tuple]) -> None:
         flipped = (np.stack([c[2] for c in prepared]), np.stack([c[3] for c in prepared])) if flip_test else None
@@ -178,22 +215,18 @@ def predict_samples(
     size = tuple(predictor.input_size)
     if workers == 0:
         for batch in _batches(samples, batch_size):
-            if on_sample is not None:
-                for s in batch:
-                    on_sample(s)
+            seen(batch)
             t0 = time.perf_counter()
             run([_prepare(s, size, flip_test, cache) for s in batch])
             seconds += time.perf_counter() - t0
-        return Predictions.concatenate(parts), seconds
+        return finish(), seconds
 
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=workers) as pool:
         pending: list | None = None
         for batch in _batches(samples, batch_size):
-            if on_sample is not None:
-                for s in batch:
-                    on_sample(s)
+            seen(batch)
             t0 = time.perf_counter()
             futures = [pool.submit(_prepare, s, size, flip_test, None) for s in batch]
             if pending is not None:
@@ -204,7 +237,7 @@ def predict_samples(
             t0 = time.perf_counter()
             run([f.result() for f in pending])
             seconds += time.perf_counter() - t0
-    return Predictions.concatenate(parts), seconds
+    return finish(), seconds
 
 
 __all__ = [
@@ -215,5 +248,6 @@ __all__ = [
     "predict_crops",
     "predict_image_boxes",
     "predict_samples",
+    "predictor_frame",
     "set_threads",
 ]

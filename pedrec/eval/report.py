@@ -2,44 +2,15 @@
 
 from __future__ import annotations
 
-import json
-import math
 import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from pedrec.atomic import atomic_path, atomic_write
+from pedrec.atomic import atomic_path, atomic_write, atomic_write_json
 from pedrec.eval.metrics import ORIENTATION_THRESHOLDS, threshold_key
 from pedrec.eval.tables import format_value, markdown_table
-
-
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, (np.floating, float)):
-        v = float(value)
-        return v if math.isfinite(v) else None
-    if isinstance(value, np.bool_):
-        return bool(value)
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    return value
-
-
-def write_atomic(path: str | os.PathLike, data: bytes | str) -> Path:
-    """Write bytes or text to `path` atomically (pedrec.atomic)."""
-    return atomic_write(path, data)
-
-
-def write_json(path: str | os.PathLike, data: Any) -> Path:
-    """Atomic JSON (NaN/inf become null, numpy scalars plain numbers)."""
-    return write_atomic(path, json.dumps(_jsonable(data), indent=2, allow_nan=False) + "\n")
 
 
 def save_predictions(path: str | os.PathLike, result: Any) -> Path:
@@ -49,10 +20,12 @@ def save_predictions(path: str | os.PathLike, result: Any) -> Path:
         "pred_joints_2d": p.joints_2d, "pred_joints_3d": p.joints_3d, "pred_visibility": p.visibility,
         "pred_body": p.body, "pred_head": p.head, "pred_phi_confidence": p.phi_confidence,
     }
-    if result.allocentric is not None:
-        arrays["pred_body_phi_allocentric"], arrays["pred_head_phi_allocentric"] = result.allocentric
+    frame = result.orientation_frame
+    if frame != "camera":
+        arrays[f"pred_body_phi_{frame}"], arrays[f"pred_head_phi_{frame}"] = p.model_phi[:, 0], p.model_phi[:, 1]
     for name in g.__dataclass_fields__:
-        arrays[f"gt_{name}"] = np.asarray(getattr(g, name))
+        if name != "model_phi":  # follows from gt_body, gt_head and gt_position
+            arrays[f"gt_{name}"] = np.asarray(getattr(g, name))
     with atomic_path(path, suffix=".tmp.npz") as tmp:
         np.savez_compressed(tmp, **arrays)
     return Path(path)
@@ -179,7 +152,7 @@ def write_outputs(out_dir: str | os.PathLike, result: Any) -> dict[str, Path]:
     metrics["info"] = result.info
     metrics["tables"] = result.tables
     return {
-        "metrics": write_json(out / "metrics.json", metrics),
-        "report": write_atomic(out / "report.md", render_report(result)),
+        "metrics": atomic_write_json(out / "metrics.json", metrics, nan_as_null=True),
+        "report": atomic_write(out / "report.md", render_report(result)),
         "predictions": save_predictions(out / "predictions.npz", result),
     }

@@ -4,9 +4,10 @@ Real 2D numbers (``real_2d_ap``, ``real_pck02``) pool the persons with COCO-17 k
 ``coco_sample/test_coco.json`` (COCO areas) and ``real_persons/persons.json`` (box areas, since that file has
 no segment area) into one COCO ground truth: OKS AP through pycocotools on ground-truth boxes and PCK@0.2
 (torso-normalised). The contact sheet shows every real person (104) with the predicted body (yellow) and
-head (magenta) phi arrow, drawn as in :mod:`pedrec.draw`. The arrows are the network's own phi: for an
-allocentric checkpoint that is the angle relative to the crop's viewing ray, which is what a crop shows (these
-photos have no intrinsics to go back to the camera frame with).
+head (magenta) phi arrow, drawn as in :mod:`pedrec.draw`. The arrows are the network's own phi (``model_phi``): for
+an allocentric checkpoint that is the angle relative to the crop's viewing ray, which is what a crop shows (these
+photos have no intrinsics to go back to the camera frame with). Both files open through
+:mod:`pedrec.dataset.kinds`.
 """
 
 from __future__ import annotations
@@ -17,16 +18,20 @@ from typing import Any
 
 import numpy as np
 
-from pedrec.eval.evaluate import _Collector, coco_gt_from_samples, coco_keypoints, restrict_coco_gt
-from pedrec.eval.inference import Predictor, predict_samples
+from pedrec.atomic import atomic_write_json
+from pedrec.dataset.kinds import open_kind
+from pedrec.eval.evaluate import coco_gt_from_samples, coco_keypoints, restrict_coco_gt
+from pedrec.eval.inference import Predictor, predict_samples, predictor_frame
+from pedrec.eval.labels import LabelCollector
 from pedrec.eval.metrics import pck
 
 CONTACT_CELL: tuple[int, int] = (128, 96)
 
 
 def _predict(predictor: Predictor, samples: Any, flip_test: bool, batch_size: int):
-    collector = _Collector()
-    pred, _ = predict_samples(predictor, list(samples), flip_test, batch_size, on_sample=collector)
+    collector = LabelCollector(predictor_frame(predictor))
+    pred, _ = predict_samples(predictor, list(samples), flip_test, batch_size, on_sample=collector,
+                              keep_model_phi=True)
     return pred, collector.result()
 
 
@@ -39,12 +44,10 @@ def real_2d_metrics(
     batch_size: int = 32,
 ) -> dict[str, Any]:
     """real_2d_ap (OKS AP, [0, 1]) and real_pck02 on the pooled real persons with keypoints, plus per-set values."""
-    from pedrec.dataset.coco import CocoKeypoints
-    from pedrec.dataset.real_persons import RealPersons
     from pedrec.eval.coco_eval import coco_keypoint_eval
 
-    coco = CocoKeypoints(coco_json, coco_images)
-    real = RealPersons(persons_file)
+    coco = open_kind("coco", coco_json, coco_images)
+    real = open_kind("real_persons", persons_file)
     real_kp = [real[i] for i in range(len(real)) if real[i].has_2d]
     pc, gc = _predict(predictor, [coco[i] for i in range(len(coco))], flip_test, batch_size)
     pr, gr = _predict(predictor, real_kp, flip_test, batch_size)
@@ -87,11 +90,10 @@ def orientation_contact_sheet(
     columns: int = 13,
 ) -> dict[str, Any]:
     """Predict all persons of a persons.json and write a grid PNG of crops with body/head phi arrows."""
-    from pedrec.dataset.real_persons import RealPersons
     from pedrec.draw import contact_sheet, write_image
     from pedrec.transforms.crops import crop_person
 
-    real = RealPersons(persons_file)
+    real = open_kind("real_persons", persons_file)
     samples = [real[i] for i in range(len(real))]
     pred, gt = _predict(predictor, samples, flip_test, batch_size)
     crops = []
@@ -102,11 +104,13 @@ def orientation_contact_sheet(
             image_cache.clear()
             image_cache[name] = s.load_image()
         crops.append(crop_person(image_cache[name], s.bbox, CONTACT_CELL)[0])
-    sheet = contact_sheet(crops, pred.body, pred.head, labels=[str(k) for k in gt.keys], columns=columns,
+    body = np.stack([pred.body[:, 0], pred.model_phi[:, 0]], axis=-1)
+    head = np.stack([pred.head[:, 0], pred.model_phi[:, 1]], axis=-1)
+    sheet = contact_sheet(crops, body, head, labels=[str(k) for k in gt.keys], columns=columns,
                           cell_size=CONTACT_CELL)
     write_image(str(out_png), sheet)
-    return {"path": str(out_png), "persons": len(samples), "body_phi": pred.body[:, 1].tolist(),
-            "head_phi": pred.head[:, 1].tolist(), "keys": [str(k) for k in gt.keys]}
+    return {"path": str(out_png), "persons": len(samples), "body_phi": body[:, 1].tolist(),
+            "head_phi": head[:, 1].tolist(), "keys": [str(k) for k in gt.keys]}
 
 
 def sim2real_check(
@@ -117,8 +121,6 @@ def sim2real_check(
     batch_size: int = 32,
 ) -> dict[str, Any]:
     """Both checks on ``data_dir`` (the shared/data folder): writes sim2real.json and real_persons_orientation.png."""
-    from pedrec.eval.report import write_json
-
     data, out = Path(data_dir), Path(out_dir)
     coco_json, persons = data / "coco_sample" / "test_coco.json", data / "real_persons" / "persons.json"
     for p in (coco_json, persons):
@@ -129,5 +131,5 @@ def sim2real_check(
     result["contact_sheet"] = sheet["path"]
     result["contact_sheet_persons"] = sheet["persons"]
     orientation = {k: sheet[k] for k in ("keys", "body_phi", "head_phi")}
-    write_json(out / "sim2real.json", {**result, "orientation": orientation})
+    atomic_write_json(out / "sim2real.json", {**result, "orientation": orientation}, nan_as_null=True)
     return result

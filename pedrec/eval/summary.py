@@ -1,4 +1,5 @@
-"""Assemble the flat metrics dict (the contents of metrics.json) and per-sample errors from arrays.
+"""Assemble the flat metrics dict (the contents of metrics.json) and per-sample errors of
+:class:`~pedrec.eval.decode.Predictions` against :class:`~pedrec.eval.labels.GroundTruth`.
 
 Every key is always present; a value is None where the data has no such label (for example coco_ap
 for a dataset without 2D keypoints). Accuracies are shares in [0, 1], errors in mm or degrees.
@@ -12,99 +13,75 @@ from pathlib import Path
 import numpy as np
 
 from pedrec.eval import metrics as m
+from pedrec.eval.decode import Predictions
+from pedrec.eval.labels import GroundTruth
 
 PARTS: tuple[str, ...] = ("body", "head")
 ANGLES: tuple[str, ...] = ("theta", "phi")
 
 
-def _flags(valid: np.ndarray | None, n: int) -> np.ndarray:
-    return np.ones(n, dtype=bool) if valid is None else np.asarray(valid, dtype=bool).reshape(-1)
+def _check(pred: Predictions, gt: GroundTruth) -> int:
+    if len(pred) != len(gt):
+        raise ValueError(f"{len(pred)} predictions but {len(gt)} labels")
+    for part in PARTS:
+        p, g = getattr(pred, part), getattr(gt, part)
+        if np.shape(p) != np.shape(g) or np.ndim(p) != 2 or np.shape(p)[1] != 2:
+            raise ValueError(f"expected {part} orientations of shape (N, 2) [theta, phi], got {np.shape(p)} and "
+                             f"{np.shape(g)}")
+    return len(pred)
 
 
-def _orientation_arrays(
-    pred: np.ndarray | None, gt: np.ndarray | None, theta_valid: np.ndarray | None, phi_valid: np.ndarray | None
-) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] | None:
-    """{'theta': (pred, gt, valid), 'phi': ...} from (N, 2) [theta, phi] arrays, or None if absent."""
-    if pred is None or gt is None:
-        return None
-    p = np.asarray(pred, dtype=np.float64)
-    g = np.asarray(gt, dtype=np.float64)
-    if p.shape != g.shape or p.ndim != 2 or p.shape[1] != 2:
-        raise ValueError(f"expected orientations of shape (N, 2) [theta, phi], got {p.shape} and {g.shape}")
-    n = p.shape[0]
-    return {
-        "theta": (p[:, 0], g[:, 0], _flags(theta_valid, n)),
-        "phi": (p[:, 1], g[:, 1], _flags(phi_valid, n)),
-    }
+def _orientation(pred: Predictions, gt: GroundTruth, part: str, angle: str) -> tuple[np.ndarray, ...]:
+    """(pred, gt, label flags) of one angle of one part, degrees."""
+    j = ANGLES.index(angle)
+    p, g = np.asarray(getattr(pred, part), np.float64), np.asarray(getattr(gt, part), np.float64)
+    return p[:, j], g[:, j], np.asarray(getattr(gt, f"has_{part}_{angle}"), bool).reshape(-1)
+
+
+def orientation_summary(pred: Predictions, gt: GroundTruth) -> dict[str, float | int | None]:
+    """``{body,head}_{theta,phi}_{acc<X>,mae,n}`` of the labelled samples."""
+    _check(pred, gt)
+    out: dict[str, float | int | None] = {}
+    for part in PARTS:
+        for angle in ANGLES:
+            for key, value in m.orientation_metrics(*_orientation(pred, gt, part, angle), angle=angle).items():
+                out[f"{part}_{angle}_{key}"] = value
+    return out
 
 
 def metrics_dict(
+    pred: Predictions,
+    gt: GroundTruth,
     *,
-    joints_3d_pred: np.ndarray | None = None,
-    joints_3d_gt: np.ndarray | None = None,
-    joints_3d_valid: np.ndarray | None = None,
     joint_set: str = "h36m17",
     actions: Sequence[str] | np.ndarray | None = None,
-    body_pred: np.ndarray | None = None,
-    body_gt: np.ndarray | None = None,
-    body_theta_valid: np.ndarray | None = None,
-    body_phi_valid: np.ndarray | None = None,
-    head_pred: np.ndarray | None = None,
-    head_gt: np.ndarray | None = None,
-    head_theta_valid: np.ndarray | None = None,
-    head_phi_valid: np.ndarray | None = None,
-    joints_2d_pred: np.ndarray | None = None,
-    joints_2d_gt: np.ndarray | None = None,
-    joints_2d_valid: np.ndarray | None = None,
-    visibility_pred: np.ndarray | None = None,
-    visibility_gt: np.ndarray | None = None,
-    visibility_supported: np.ndarray | None = None,
     coco_gt: str | Path | dict | None = None,
     coco_keypoints: np.ndarray | None = None,
     coco_ann_ids: Sequence[int] | None = None,
 ) -> dict[str, float | int | None]:
     """The flat metrics dict for one evaluation.
 
-    3D: joints (N, 26, 3) mm, mask (N, 26); `actions` (N,) adds the mean of per-action means.
-    Orientation: (N, 2) [theta, phi] degrees with (N,) label flags per angle.
-    2D: joints (N, J, 2) px with mask (N, J) for PCK; visibility confidences (N, J) in [0, 1] vs labels.
+    3D: MPJPE / P-MPJPE over `joint_set`; `actions` (N,) adds the mean of per-action means.
+    Orientation: :func:`orientation_summary`. 2D: PCK of the joints in pixels; visibility confidences vs labels.
     COCO AP: GT JSON path/dict and predictions (M, 17, 3) aligned with its evaluable annotations.
     """
+    _check(pred, gt)
     out: dict[str, float | int | None] = {}
     # 3D pose
-    out["mpjpe_mm"] = out["pmpjpe_mm"] = out["mpjpe_action_mean_mm"] = out["pmpjpe_action_mean_mm"] = None
-    out["n_3d"] = 0
-    if joints_3d_pred is not None and joints_3d_gt is not None:
-        err, mask = m.joint_errors_3d(joints_3d_pred, joints_3d_gt, joints_3d_valid, joint_set)
-        perr, pmask = m.pmpjpe_errors(joints_3d_pred, joints_3d_gt, joints_3d_valid, joint_set)
-        out["mpjpe_mm"] = m.masked_mean(err, mask)
-        out["pmpjpe_mm"] = m.masked_mean(perr, pmask)
-        out["n_3d"] = int(mask.any(axis=1).sum())
-        if actions is not None:
-            out["mpjpe_action_mean_mm"] = m.per_action_mean(m.per_sample_mean(err, mask), actions)[1]
-            out["pmpjpe_action_mean_mm"] = m.per_action_mean(m.per_sample_mean(perr, pmask), actions)[1]
-    # orientation
-    for part, (pred, gt, tv, pv) in {
-        "body": (body_pred, body_gt, body_theta_valid, body_phi_valid),
-        "head": (head_pred, head_gt, head_theta_valid, head_phi_valid),
-    }.items():
-        arrays = _orientation_arrays(pred, gt, tv, pv)
-        for angle in ANGLES:
-            if arrays is None:
-                res = m.orientation_metrics(np.zeros(0), np.zeros(0), angle=angle)
-            else:
-                res = m.orientation_metrics(*arrays[angle], angle=angle)
-            for key, value in res.items():
-                out[f"{part}_{angle}_{key}"] = value
+    err, mask = m.joint_errors_3d(pred.joints_3d, gt.joints_3d, gt.joints_3d_valid, joint_set)
+    perr, pmask = m.pmpjpe_errors(pred.joints_3d, gt.joints_3d, gt.joints_3d_valid, joint_set)
+    out["mpjpe_mm"] = m.masked_mean(err, mask)
+    out["pmpjpe_mm"] = m.masked_mean(perr, pmask)
+    out["mpjpe_action_mean_mm"] = out["pmpjpe_action_mean_mm"] = None
+    if actions is not None:
+        out["mpjpe_action_mean_mm"] = m.per_action_mean(m.per_sample_mean(err, mask), actions)[1]
+        out["pmpjpe_action_mean_mm"] = m.per_action_mean(m.per_sample_mean(perr, pmask), actions)[1]
+    out["n_3d"] = int(mask.any(axis=1).sum())
+    out.update(orientation_summary(pred, gt))
     # 2D pose
     for alpha in m.PCK_ALPHAS:
-        key = f"pck_{m.threshold_key(alpha)}"
-        out[key] = None
-        if joints_2d_pred is not None and joints_2d_gt is not None:
-            out[key] = m.pck(joints_2d_pred, joints_2d_gt, joints_2d_valid, alpha)
-    out["visibility_acc"] = None
-    if visibility_pred is not None and visibility_gt is not None:
-        out["visibility_acc"] = m.visibility_accuracy(visibility_pred, visibility_gt, visibility_supported)
+        out[f"pck_{m.threshold_key(alpha)}"] = m.pck(pred.joints_2d, gt.joints_2d, gt.joints_2d_valid, alpha)
+    out["visibility_acc"] = m.visibility_accuracy(pred.visibility, gt.visibility, gt.visibility_supported)
     out["coco_ap"] = out["coco_ap50"] = out["coco_ap75"] = None
     if coco_gt is not None and coco_keypoints is not None:
         from pedrec.eval.coco_eval import coco_keypoint_eval
@@ -114,53 +91,25 @@ def metrics_dict(
     return out
 
 
-def per_sample_errors(
-    *,
-    n: int,
-    joints_3d_pred: np.ndarray | None = None,
-    joints_3d_gt: np.ndarray | None = None,
-    joints_3d_valid: np.ndarray | None = None,
-    joint_set: str = "h36m17",
-    body_pred: np.ndarray | None = None,
-    body_gt: np.ndarray | None = None,
-    body_theta_valid: np.ndarray | None = None,
-    body_phi_valid: np.ndarray | None = None,
-    head_pred: np.ndarray | None = None,
-    head_gt: np.ndarray | None = None,
-    head_theta_valid: np.ndarray | None = None,
-    head_phi_valid: np.ndarray | None = None,
-    joints_2d_pred: np.ndarray | None = None,
-    joints_2d_gt: np.ndarray | None = None,
-    joints_2d_valid: np.ndarray | None = None,
-) -> dict[str, np.ndarray]:
-    """(n,) per-sample arrays for breakdown tables; NaN where a sample has no such label.
+def per_sample_errors(pred: Predictions, gt: GroundTruth, *, joint_set: str = "h36m17") -> dict[str, np.ndarray]:
+    """(N,) per-sample arrays for breakdown tables; NaN where a sample has no such label.
 
     Keys: mpjpe_mm, pmpjpe_mm, {body,head}_{theta,phi}_err (deg), pck_0_05 / pck_0_2 (share of the
     sample's counted joints).
     """
-    nan = np.full(n, np.nan)
-    out: dict[str, np.ndarray] = {"mpjpe_mm": nan.copy(), "pmpjpe_mm": nan.copy()}
-    if joints_3d_pred is not None and joints_3d_gt is not None:
-        out["mpjpe_mm"] = m.mpjpe_per_sample(joints_3d_pred, joints_3d_gt, joints_3d_valid, joint_set)
-        out["pmpjpe_mm"] = m.pmpjpe_per_sample(joints_3d_pred, joints_3d_gt, joints_3d_valid, joint_set)
-    for part, (pred, gt, tv, pv) in {
-        "body": (body_pred, body_gt, body_theta_valid, body_phi_valid),
-        "head": (head_pred, head_gt, head_theta_valid, head_phi_valid),
-    }.items():
-        arrays = _orientation_arrays(pred, gt, tv, pv)
+    n = _check(pred, gt)
+    out: dict[str, np.ndarray] = {
+        "mpjpe_mm": m.mpjpe_per_sample(pred.joints_3d, gt.joints_3d, gt.joints_3d_valid, joint_set),
+        "pmpjpe_mm": m.pmpjpe_per_sample(pred.joints_3d, gt.joints_3d, gt.joints_3d_valid, joint_set),
+    }
+    for part in PARTS:
         for angle in ANGLES:
-            key = f"{part}_{angle}_err"
-            out[key] = nan.copy()
-            if arrays is not None:
-                p, g, v = arrays[angle]
-                out[key] = np.where(v, m.orientation_errors(p, g, angle), np.nan)
+            p, g, v = _orientation(pred, gt, part, angle)
+            out[f"{part}_{angle}_err"] = np.where(v, m.orientation_errors(p, g, angle), np.nan)
     for alpha in m.PCK_ALPHAS:
-        key = f"pck_{m.threshold_key(alpha)}"
-        out[key] = nan.copy()
-        if joints_2d_pred is not None and joints_2d_gt is not None:
-            hits, mask = m.pck_hits(joints_2d_pred, joints_2d_gt, joints_2d_valid, alpha)
-            count = mask.sum(axis=1)
-            out[key] = np.where(count > 0, hits.sum(axis=1) / np.maximum(count, 1), np.nan)
+        hits, mask = m.pck_hits(pred.joints_2d, gt.joints_2d, gt.joints_2d_valid, alpha)
+        count = mask.sum(axis=1)
+        out[f"pck_{m.threshold_key(alpha)}"] = np.where(count > 0, hits.sum(axis=1) / np.maximum(count, 1), np.nan)
     for key, value in out.items():
         if value.shape != (n,):
             raise ValueError(f"per-sample {key} has shape {value.shape}, expected ({n},)")

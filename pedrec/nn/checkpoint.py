@@ -2,7 +2,8 @@
 
 The file is a plain dict readable by ``torch.load(weights_only=True)``: only tensors, state dicts and plain
 containers (dict, list, tuple, str, int, float, bool, None) may go into ``extra`` (e.g. optimizer,
-scheduler and RNG states).
+scheduler and RNG states). Files written before ``orientation_frame`` was a model setting are read through
+:func:`upgrade_legacy`.
 """
 
 from __future__ import annotations
@@ -58,6 +59,31 @@ def save(path: str | Path, model: nn.Module, model_config: ModelConfig, extra: d
     return path
 
 
+def legacy_orientation_frame(extra: dict[str, Any]) -> str:
+    """Where checkpoints written before ``model_config.orientation_frame`` kept the frame: the trainer's config
+    (extra["config"]), an older extra["train_config"], or extra itself; "camera" when none says."""
+    frame = None
+    for key in ("config", "train_config"):
+        cfg = extra.get(key)
+        if frame is None and isinstance(cfg, dict):
+            frame = cfg.get("orientation_frame")
+    return str(frame or extra.get("orientation_frame") or "camera")
+
+
+def upgrade_legacy(data: dict[str, Any]) -> dict[str, Any]:
+    """The compatibility read: a checkpoint whose model_config lacks orientation_frame gets the frame its extra
+    recorded (:func:`legacy_orientation_frame`), also in the trainer config it holds (for --resume)."""
+    if "orientation_frame" in data["model_config"]:
+        return data
+    frame = legacy_orientation_frame(data["extra"])
+    data["model_config"] = {**data["model_config"], "orientation_frame": frame}
+    cfg = data["extra"].get("config")
+    if isinstance(cfg, dict) and "orientation_frame" in cfg and isinstance(cfg.get("model"), dict):
+        model = {**cfg["model"], "orientation_frame": frame}
+        data["extra"]["config"] = {k: v for k, v in cfg.items() if k != "orientation_frame"} | {"model": model}
+    return data
+
+
 def read(path: str | Path, map_location: str | torch.device = "cpu") -> dict[str, Any]:
     """Read and check a checkpoint file (weights only); raises ValueError naming the file."""
     path = Path(path)
@@ -74,7 +100,7 @@ def read(path: str | Path, map_location: str | torch.device = "cpu") -> dict[str
     for key in ("model_config", "model_state", "extra"):
         if not isinstance(data.get(key), dict):
             raise ValueError(f"{path}: checkpoint key {key!r} is missing or not a dict")
-    return data
+    return upgrade_legacy(data)
 
 
 def load(path: str | Path, map_location: str | torch.device = "cpu") -> tuple[nn.Module, dict[str, Any]]:

@@ -6,6 +6,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from pedrec.codecs import DEFAULT_PHI_SIGMA_DEG, DEFAULT_THETA_SIGMA_DEG
+from pedrec.geometry import check_orientation_frame
 
 ORIENTATION_READOUTS: tuple[str, ...] = ("circular", "linear")
 ORIENTATION_LOSSES: tuple[str, ...] = ("bins_ce", "softargmax_l1")
@@ -21,6 +22,8 @@ class ModelConfig:
     orientation_readout: "circular" (expectation of unit vectors over the phi bins) or "linear" (the reference).
     orientation_loss: "bins_ce" (cross-entropy on circular-Gaussian soft labels) or "softargmax_l1" (the paper).
     phi_sigma_deg / theta_sigma_deg: soft-label widths for "bins_ce".
+    orientation_frame: the frame of the phi the network learns: "camera" (the PedRec labels) or "allocentric"
+      (relative to the viewing ray through the hip, :func:`pedrec.geometry.change_phi_frame`).
     pretrained: local file with torchvision ImageNet or Simple-Baselines pose_resnet weights, or None.
     """
 
@@ -32,6 +35,7 @@ class ModelConfig:
     orientation_loss: str = "bins_ce"
     phi_sigma_deg: float = DEFAULT_PHI_SIGMA_DEG
     theta_sigma_deg: float = DEFAULT_THETA_SIGMA_DEG
+    orientation_frame: str = "camera"
     pretrained: str | None = None
 
     def __post_init__(self) -> None:
@@ -60,6 +64,7 @@ class ModelConfig:
         for key in ("phi_sigma_deg", "theta_sigma_deg"):
             if not float(getattr(self, key)) > 0:
                 raise ValueError(f"model config: {key} must be > 0, got {getattr(self, key)!r}")
+        check_orientation_frame(self.orientation_frame, "model config: orientation_frame")
 
     @property
     def input_size(self) -> tuple[int, int]:

@@ -13,30 +13,37 @@ from pathlib import Path
 from typing import Any, Literal
 
 from pedrec.config import ConfigError, apply_overrides, deep_merge, from_dict, load_yaml_with_inheritance
+from pedrec.dataset.kinds import KIND_NAMES, dataset_kind
+from pedrec.geometry import ORIENTATION_FRAMES
 from pedrec.nn.config import ORIENTATION_LOSSES, ORIENTATION_READOUTS
 
-DATASET_KINDS: tuple[str, ...] = ("pedrec", "coco", "h36m", "tud", "real_persons")
+DATASET_KINDS: tuple[str, ...] = KIND_NAMES
 TASK_NAMES: tuple[str, ...] = ("joints_2d", "joints_3d", "visibility", "orientation")
+#: DatasetConfig fields passed to the dataset kind as options, when set and accepted by the kind.
+_KIND_OPTION_FIELDS: tuple[str, ...] = ("mebow", "coco", "cameras", "split")
 
 
 @dataclass
 class DatasetConfig:
-    """One source of samples.
+    """One source of samples, opened through :mod:`pedrec.dataset.kinds` (as `pedrec eval` opens a spec).
 
-    kind: pedrec (a PedRec-format directory, e.g. a simgen render), coco, h36m, tud or real_persons.
-    path: pedrec: the dataset directory; coco: the annotation JSON; h36m: the annotation npz;
-      tud: the dataset root; real_persons: the persons.json.
-    images: coco/h36m image folder. cameras: h36m cameras.pkl. mebow: coco MEBOW orientation JSON.
-    split: tud split. weight: relative sampling weight in the mix. subsample: keep every n-th sample.
+    kind: pedrec (a PedRec-format directory, e.g. a simgen render), coco, mebow, h36m, tud or real_persons.
+    path: pedrec: the dataset directory; coco: the annotation JSON; mebow: the MEBOW orientation JSON;
+      h36m: the annotation npz (with images) or the mmpose root folder; tud: the dataset root;
+      real_persons: the persons.json.
+    images: coco/mebow/h36m image folder (coco/mebow default: the JSON's folder). cameras: h36m cameras.pkl.
+    mebow: coco MEBOW orientation JSON. coco: mebow's COCO keypoints JSON.
+    split: tud/h36m split. weight: relative sampling weight in the mix. subsample: keep every n-th sample.
     max_samples: keep at most this many (after subsampling; 0 = all).
     """
 
-    kind: Literal["pedrec", "coco", "h36m", "tud", "real_persons"] = "pedrec"
+    kind: str = field(default="pedrec", metadata={"choices": KIND_NAMES})
     path: str = ""
     name: str = ""
     images: str = ""
     cameras: str = ""
     mebow: str = ""
+    coco: str = ""
     split: str = "train"
     weight: float = field(default=1.0, metadata={"min": 0.0})
     subsample: int = field(default=1, metadata={"min": 1})
@@ -45,8 +52,16 @@ class DatasetConfig:
     def validate(self) -> None:
         if not self.path:
             raise ValueError("path: required (a dataset directory or annotation file)")
-        if self.kind in ("coco", "h36m") and not self.images:
-            raise ValueError(f"images: required for kind {self.kind!r}")
+        accepted = dataset_kind(self.kind).options
+        for key in _KIND_OPTION_FIELDS:
+            if key != "split" and getattr(self, key) and key not in accepted:
+                raise ValueError(f"{key}: not an option of kind {self.kind!r} (its options: "
+                                 f"{', '.join(accepted) or 'none'})")
+
+    def options(self) -> dict[str, str]:
+        """The options of :func:`pedrec.dataset.kinds.open_kind` that this source sets."""
+        accepted = dataset_kind(self.kind).options
+        return {k: str(getattr(self, k)) for k in _KIND_OPTION_FIELDS if k in accepted and getattr(self, k)}
 
     @property
     def label(self) -> str:
@@ -93,6 +108,7 @@ class ModelSettings:
     orientation_loss: str = field(default="bins_ce", metadata={"choices": ORIENTATION_LOSSES})
     phi_sigma_deg: float = field(default=8.0, metadata={"min": 0.1})
     theta_sigma_deg: float = field(default=8.0, metadata={"min": 0.1})
+    orientation_frame: str = field(default="camera", metadata={"choices": ORIENTATION_FRAMES})
     pretrained: str | None = None
 
     def validate(self) -> None:
@@ -171,7 +187,6 @@ class TrainConfig:
     precision: Literal["fp32", "bf16", "amp"] = "bf16"
     channels_last: bool = True
     threads: int = field(default=0, metadata={"min": 0})  # torch intra-op threads; 0 = leave torch's default
-    orientation_frame: Literal["camera", "allocentric"] = "camera"
     init_checkpoint: str = ""  # start from these weights (e.g. the previous stage's last.pt)
     tensorboard: bool = True
     keep_epoch_checkpoints: bool = False
@@ -212,7 +227,7 @@ def _resolve(path: str, base: Path) -> str:
 def resolve_paths(cfg: TrainConfig, base: Path) -> TrainConfig:
     """Make dataset and checkpoint paths absolute (relative to `base`, else the working directory)."""
     for d in [*cfg.data.train, *cfg.data.val]:
-        for key in ("path", "images", "cameras", "mebow"):
+        for key in ("path", "images", "cameras", "mebow", "coco"):
             setattr(d, key, _resolve(getattr(d, key), base))
     if cfg.init_checkpoint:
         cfg.init_checkpoint = _resolve(cfg.init_checkpoint, base)
@@ -227,6 +242,8 @@ def load_train_config(path: str | os.PathLike, overrides: Sequence[str] = ()) ->
     Overrides may index lists: ``data.train.0.path=DIR`` (an index one past the end appends an item).
     """
     data = expand_stage_defaults(apply_overrides(load_yaml_with_inheritance(path), overrides), str(path))
+    if "orientation_frame" in data:
+        raise ConfigError(str(path), "orientation_frame", "is a model setting now: set model.orientation_frame")
     cfg = from_dict(data, TrainConfig, source=str(path))
     return resolve_paths(cfg, Path(path).resolve().parent)
 

@@ -20,10 +20,16 @@ import numpy as np
 import torch
 from torch.utils.data import DataLoader, Dataset, Sampler
 
+from pedrec.dataset.kinds import open_kind
 from pedrec.dataset.sample import Sample
-from pedrec.geometry import camera_to_allocentric_phi
 from pedrec.train.config import AugmentSettings, DataConfig, DatasetConfig
-from pedrec.transforms.augment import NO_AUGMENTATION, AugmentConfig, augment_sample, encode_sample
+from pedrec.transforms.augment import (
+    NO_AUGMENTATION,
+    AugmentConfig,
+    augment_sample,
+    encode_sample,
+    to_model_frame,
+)
 from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, transform_points, warp_image
 
 #: Batch keys carrying the label flags of each task (cleared when the task is off in a stage).
@@ -49,29 +55,8 @@ class IndexedView(Sequence):
 
 
 def open_source(cfg: DatasetConfig) -> IndexedView:
-    """Open one configured dataset with its reader and apply ``subsample`` / ``max_samples``."""
-    if cfg.kind == "pedrec":
-        from pedrec.dataset.reader import DatasetReader
-
-        base: Sequence[Sample] = DatasetReader(cfg.path)
-    elif cfg.kind == "coco":
-        from pedrec.dataset.coco import CocoKeypoints
-
-        base = CocoKeypoints(cfg.path, cfg.images, orientations=cfg.mebow or None)
-    elif cfg.kind == "h36m":
-        from pedrec.dataset.h36m import H36M
-
-        base = H36M(cfg.path, cfg.images, cameras_file=cfg.cameras or None)
-    elif cfg.kind == "tud":
-        from pedrec.dataset.tud import TudMultiview
-
-        base = TudMultiview(cfg.path, cfg.split)
-    elif cfg.kind == "real_persons":
-        from pedrec.dataset.real_persons import RealPersons
-
-        base = RealPersons(cfg.path)
-    else:  # the config's Literal already rejects this
-        raise ValueError(f"unknown dataset kind {cfg.kind!r}")
+    """Open one configured dataset through :mod:`pedrec.dataset.kinds`; apply ``subsample`` / ``max_samples``."""
+    base = open_kind(cfg.kind, cfg.path, cfg.images or None, cfg.options())
     idx = np.arange(0, len(base), cfg.subsample)
     if cfg.max_samples:
         idx = idx[: cfg.max_samples]
@@ -140,21 +125,6 @@ class MixSampler(Sampler):
         slots = np.arange(self.rank, n * self.world, self.world)
         for slot in slots:
             yield self.epoch, int(slot), int(plan[slot, 0]), int(plan[slot, 1])
-
-
-def to_frame(sample: Sample, frame: str) -> tuple[Sample, np.ndarray | None]:
-    """Convert the phi labels to the training frame; -> (sample, hip position or None).
-
-    "allocentric" subtracts the viewing-ray angle through the hip (pedrec.geometry). A sample without a
-    3D hip position (e.g. COCO) keeps its camera-frame label: without intrinsics the ray is unknown.
-    """
-    hip = None if sample.env_position is None else np.asarray(sample.env_position, dtype=np.float64)
-    if frame == "camera" or hip is None:
-        return sample, hip
-    body, head = np.array(sample.body_orientation, np.float64), np.array(sample.head_orientation, np.float64)
-    body[1] = camera_to_allocentric_phi(body[1], hip)
-    head[1] = camera_to_allocentric_phi(head[1], hip)
-    return dataclasses.replace(sample, body_orientation=body, head_orientation=head), hip
 
 
 def _tensors(item: Mapping[str, np.ndarray], hip: np.ndarray | None, source: int) -> dict[str, torch.Tensor]:
@@ -235,13 +205,13 @@ class TrainDataset(Dataset):
         """-> (sample, hip, image or None). With caching on, every sample goes through :func:`precrop`, cached or
         not, so the output does not depend on what a worker has cached (exact resume, any worker count)."""
         if not self.cache_crops:
-            sample, hip = to_frame(self.c.sources[source][index], self.c.orientation_frame)
+            sample, hip = to_model_frame(self.c.sources[source][index], self.c.orientation_frame)
             return sample, hip, None
         key = (source, index)
         if key in self._crops:
             sample, hip, image = self._crops[key]
             return sample, hip, image
-        sample, hip = to_frame(self.c.sources[source][index], self.c.orientation_frame)
+        sample, hip = to_model_frame(self.c.sources[source][index], self.c.orientation_frame)
         moved, image = precrop(sample, self.c.output_size, self.margin, self.min_scale)
         if len(self._crops) < self.cache_crops:
             self._crops[key] = (moved, hip, image)
@@ -278,7 +248,7 @@ class EvalDataset(Dataset):
 
     def __getitem__(self, i: int) -> dict[str, torch.Tensor]:
         source, index = self.items[i]
-        sample, hip = to_frame(self.c.sources[source][index], self.c.orientation_frame)
+        sample, hip = to_model_frame(self.c.sources[source][index], self.c.orientation_frame)
         return _tensors(encode_sample(sample, NO_AUGMENTATION, self.c.output_size), hip, source)
 
 

@@ -16,12 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.atomic import atomic_path
+from pedrec.atomic import atomic_path, atomic_write
 from pedrec.nn.losses import BATCH_SHAPES
 from pedrec.train.config import TrainConfig
 from pedrec.train.data import mask_tasks
 from pedrec.train.optim import set_backbone_frozen, set_train_mode
-from pedrec.train.protocol import atomic_write_text
 from pedrec.train.trainer import Trainer, to_device
 
 
@@ -119,7 +118,7 @@ def lr_find(cfg: TrainConfig, out_dir: str | Path | None = None, log: Callable[[
         suggestion = suggest_lr(out_lrs, smoothed)
         png = plot_lr_find(trainer.out / "lr_find.png", out_lrs, losses, smoothed, suggestion)
         record = {"lrs": out_lrs, "losses": losses, "smoothed": smoothed, "suggestion": suggestion}
-        js = atomic_write_text(trainer.out / "lr_find.json", json.dumps(record, indent=1) + "\n")
+        js = atomic_write(trainer.out / "lr_find.json", json.dumps(record, indent=1) + "\n")
         log(f"lr_find: {len(out_lrs)} steps, suggested lr {suggestion}; wrote {png}")
         return LrFindResult(out_lrs, losses, smoothed, suggestion, png, js)
     finally:

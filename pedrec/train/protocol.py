@@ -3,15 +3,9 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
-from pedrec.atomic import atomic_write
 from pedrec.train.schedule import EpochPlan
-
-
-def atomic_write_text(path: str | Path, text: str) -> Path:
-    return atomic_write(path, text)
 
 
 def _fmt(v: Any) -> str:

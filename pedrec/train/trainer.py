@@ -19,10 +19,12 @@ import numpy as np
 import torch
 from torch import nn
 
+from pedrec.atomic import atomic_write
 from pedrec.codecs import decode_joints_2d, decode_joints_3d, decode_orientation
 from pedrec.config import dump_yaml, to_dict
-from pedrec.eval.metrics import mpjpe, orientation_metrics, pck, visibility_accuracy
-from pedrec.geometry import allocentric_to_camera_phi
+from pedrec.eval.decode import Predictions
+from pedrec.eval.labels import GroundTruth
+from pedrec.eval.summary import metrics_dict
 from pedrec.nn import PedRecLoss, build_model
 from pedrec.nn import checkpoint as model_checkpoint
 from pedrec.nn.losses import BATCH_SHAPES
@@ -31,7 +33,7 @@ from pedrec.train.checkpoint import read_train_state, save_train_state, set_rng_
 from pedrec.train.config import TrainConfig
 from pedrec.train.data import TrainData, build_train_data, build_val_loader, mask_tasks
 from pedrec.train.optim import OneCycle, build_optimizer, set_backbone_frozen, set_train_mode
-from pedrec.train.protocol import atomic_write_text, render_protocol
+from pedrec.train.protocol import render_protocol
 from pedrec.train.schedule import EpochPlan, epoch_plans
 
 
@@ -72,7 +74,7 @@ def to_device(batch: dict[str, torch.Tensor], device: torch.device, channels_las
 
 
 def _atomic_jsonl(path: Path, rows: list[dict]) -> None:
-    atomic_write_text(path, "".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
+    atomic_write(path, "".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
 
 
 class Trainer:
@@ -111,9 +113,10 @@ class Trainer:
         self.scaler = torch.amp.GradScaler("cuda") if cfg.precision == "amp" and self.device.type == "cuda" else None
         pin = self.device.type == "cuda"
         size = self.model_config.input_size
-        self.train_data: TrainData = build_train_data(cfg.data, size, cfg.augment, cfg.seed, cfg.orientation_frame,
+        frame = self.model_config.orientation_frame  # the targets are in the model's orientation frame
+        self.train_data: TrainData = build_train_data(cfg.data, size, cfg.augment, cfg.seed, frame,
                                                       self.dist.rank, self.dist.world, pin)
-        self.val = build_val_loader(cfg.data, size, cfg.orientation_frame, pin) if self.dist.is_main else None
+        self.val = build_val_loader(cfg.data, size, frame, pin) if self.dist.is_main else None
         self.plans: list[EpochPlan] = epoch_plans(cfg.stages)
         bs = cfg.data.batch_size
         n = len(self.train_data.sampler)
@@ -129,7 +132,7 @@ class Trainer:
             self._resume()
         elif self.dist.is_main:
             self.out.mkdir(parents=True, exist_ok=True)
-            atomic_write_text(self.out / "config.yaml", dump_yaml(cfg))
+            atomic_write(self.out / "config.yaml", dump_yaml(cfg))
 
     # --- state ------------------------------------------------------------------------------------
     def _resume(self) -> None:
@@ -250,7 +253,7 @@ class Trainer:
             return {}
         pred, lab = self.predict_val()
         h, w = self.model_config.input_size
-        return validation_metrics(pred, lab, self.val[0], (w, h), self.cfg.orientation_frame)
+        return validation_metrics(pred, lab, self.val[0], (w, h))
 
     def fit(self) -> list[dict[str, Any]]:
         """Train from the start (or resume) epoch to the end of the schedule; returns the history."""
@@ -313,7 +316,7 @@ class Trainer:
         info = {
             "model": f"{cfg.model.backbone}, {cfg.model.input_height}x{cfg.model.input_width}, "
                      f"orientation loss {cfg.model.orientation_loss}",
-            "orientation frame": cfg.orientation_frame, "precision": cfg.precision,
+            "orientation frame": cfg.model.orientation_frame, "precision": cfg.precision,
             "channels_last": cfg.channels_last, "device": str(self.device), "processes": self.dist.world,
             "batch size (per process)": cfg.data.batch_size, "samples per epoch": len(td.sampler) * self.dist.world,
             "steps per epoch": self.steps_per_epoch, "seed": cfg.seed, "weight decay": cfg.optim.weight_decay,
@@ -321,7 +324,7 @@ class Trainer:
         }
         text = render_protocol(name=cfg.name, run_info=info, train_sets=train_sets, val_sets=val_sets,
                                plans=self.plans, history=self.history)
-        return atomic_write_text(self.out / "protocol.md", text)
+        return atomic_write(self.out / "protocol.md", text)
 
     def close(self) -> None:
         dist_utils.cleanup(self.dist)
@@ -350,39 +353,36 @@ def _score(record: dict[str, Any]) -> float:
 
 def validation_metrics(
     pred: dict[str, np.ndarray], lab: dict[str, np.ndarray], names: list[str], crop_wh: tuple[int, int],
-    frame: str,
 ) -> dict[str, float | None]:
-    """pedrec.eval metrics per validation source: orientation (camera frame), MPJPE, PCK, visibility."""
+    """pedrec.eval's scores (:func:`pedrec.eval.summary.metrics_dict`) per validation source, in crop pixels.
+
+    Keys ``<source>/``: {body,head}_theta_mae, {body,head}_phi_{acc22_5,acc45,mae,n}, mpjpe (all joints),
+    pck0_2, visibility_acc. Orientation is scored in the model's frame, which gives the camera-frame error:
+    prediction and label of a sample differ from their camera-frame angles by the same ray angle.
+    """
     out: dict[str, float | None] = {}
     for s, name in enumerate(names):
         m = lab["source"] == s
-        hip, has_hip = lab["hip_position"][m].astype(np.float64), lab["has_hip_position"][m].astype(bool)
-        for part, idx in (("body", 0), ("head", 1)):
-            p = decode_orientation(pred["orientation"][m][:, idx])
-            g = decode_orientation(lab[f"{part}_orientation"][m])
-            for angle, j in (("theta", 0), ("phi", 1)):
-                valid = lab[f"has_{part}_{angle}"][m].astype(bool)
-                pv, gv = p[:, j], g[:, j]
-                if angle == "theta":
-                    met = orientation_metrics(pv, gv, valid, "theta")
-                    out[f"{name}/{part}_theta_mae"] = met["mae"]
-                    continue
-                if frame == "allocentric":  # back to the camera frame where the hip is known
-                    pv = np.where(has_hip, allocentric_to_camera_phi(pv, hip), pv)
-                    gv = np.where(has_hip, allocentric_to_camera_phi(gv, hip), gv)
-                # Both angles shift by the same ray angle, so this error is also the allocentric error.
-                met = orientation_metrics(pv, gv, valid, "phi")
-                for k in ("acc22_5", "acc45", "mae"):
-                    out[f"{name}/{part}_phi_{k}"] = met[k]
-                out[f"{name}/{part}_phi_n"] = met["n"]
-        v3 = lab["joints_3d_valid"][m].astype(bool)
-        out[f"{name}/mpjpe"] = mpjpe(decode_joints_3d(pred["joints_3d"][m]), decode_joints_3d(lab["joints_3d"][m]),
-                                     v3, joint_set="all") if v3.any() else None
-        v2 = lab["joints_2d_valid"][m].astype(bool)
-        out[f"{name}/pck0_2"] = pck(decode_joints_2d(pred["joints_2d"][m], crop_wh),
-                                    decode_joints_2d(lab["joints_2d"][m], crop_wh), v2, 0.2)
-        sup = lab["visibility_supported"][m].astype(bool)
-        out[f"{name}/visibility_acc"] = visibility_accuracy(pred["visibility"][m], lab["visibility"][m] > 0.5, sup)
+        orient = decode_orientation(pred["orientation"][m])
+        p = Predictions(joints_2d=decode_joints_2d(pred["joints_2d"][m], crop_wh),
+                        joints_3d=decode_joints_3d(pred["joints_3d"][m]), visibility=pred["visibility"][m],
+                        body=orient[:, 0], head=orient[:, 1])
+        g = GroundTruth(
+            joints_2d=decode_joints_2d(lab["joints_2d"][m], crop_wh), joints_2d_valid=lab["joints_2d_valid"][m],
+            joints_3d=decode_joints_3d(lab["joints_3d"][m]), joints_3d_valid=lab["joints_3d_valid"][m],
+            visibility=lab["visibility"][m] > 0.5, visibility_supported=lab["visibility_supported"][m],
+            body=decode_orientation(lab["body_orientation"][m]), head=decode_orientation(lab["head_orientation"][m]),
+            **{k: lab[k][m].astype(bool) for k in ("has_body_theta", "has_body_phi", "has_head_theta",
+                                                   "has_head_phi")},
+        )
+        met = metrics_dict(p, g, joint_set="all")
+        for part in ("body", "head"):
+            out[f"{name}/{part}_theta_mae"] = met[f"{part}_theta_mae"]
+            for k in ("acc22_5", "acc45", "mae", "n"):
+                out[f"{name}/{part}_phi_{k}"] = met[f"{part}_phi_{k}"]
+        out[f"{name}/mpjpe"] = met["mpjpe_mm"]
+        out[f"{name}/pck0_2"] = met["pck_0_2"]
+        out[f"{name}/visibility_acc"] = met["visibility_acc"]
     return out
 
 

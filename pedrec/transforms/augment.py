@@ -15,17 +15,21 @@ scale +-25 %, rotation +-30 deg in 50 % of the samples only when the sample has 
 label, horizontal flip in 50 %. A flip swaps left/right joints and maps phi -> 180 - phi
 (:mod:`pedrec.geometry`). Joints that land outside the crop lose their 2D label and are marked
 not visible (3D labels stay: the 3D pose does not depend on the crop).
+
+:func:`to_model_frame` turns a sample's camera-frame phi labels into the model's orientation frame: the one
+place the targets change frame (training and the model-frame scores of `pedrec eval` use it).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from pedrec.codecs import IMAGENET_MEAN, IMAGENET_STD, encode_joints_2d, encode_joints_3d, encode_orientation
 from pedrec.dataset.sample import Sample
-from pedrec.geometry import flip_joint_flags, flip_joints_2d, flip_joints_3d, flip_orientation
+from pedrec.geometry import change_phi_frame, flip_joint_flags, flip_joints_2d, flip_joints_3d, flip_orientation
 from pedrec.transforms.crops import (
     BOX_PADDING,
     DEFAULT_OUTPUT_SIZE,
@@ -70,6 +74,21 @@ def sample_params(
     if not has_orientation and u[1] < config.rotation_prob:
         rotation = config.rotation_deg * (2.0 * u[2] - 1.0)
     return AugmentParams(scale=float(scale), rotation_deg=float(rotation), flip=bool(u[3] < config.flip_prob))
+
+
+def to_model_frame(sample: Sample, frame: str) -> tuple[Sample, np.ndarray | None]:
+    """The sample with its phi labels in orientation frame `frame` -> (sample, hip position or None).
+
+    The ray is the one through the hip (``env_position``). A sample without a 3D hip position (e.g. COCO)
+    keeps its camera-frame labels: without intrinsics the ray is unknown.
+    """
+    hip = None if sample.env_position is None else np.asarray(sample.env_position, dtype=np.float64)
+    if frame == "camera" or hip is None:
+        return sample, hip
+    body, head = np.array(sample.body_orientation, np.float64), np.array(sample.head_orientation, np.float64)
+    body[1] = change_phi_frame(body[1], hip, "camera", frame)
+    head[1] = change_phi_frame(head[1], hip, "camera", frame)
+    return dataclasses.replace(sample, body_orientation=body, head_orientation=head), hip
 
 
 def normalize_image(crop: np.ndarray) -> np.ndarray:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from pedrec.atomic import atomic_write_json
 
@@ -48,10 +47,6 @@ def solve_clip(args: argparse.Namespace) -> object:
     return retarget_clip(clip, body_for(args.body_seed), rig=args.rig, frames=frames)
 
 
-def write_json_atomic(obj: object, path: str | Path) -> Path:
-    return atomic_write_json(path, obj, sort_keys=True)
-
-
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("retarget", help="retarget a mocap clip (BVH, CMU AMC, builtin:NAME) onto a humanoid")
     p.add_argument("clip", help="a .bvh or .amc file, or builtin:NAME for a procedural motion")
@@ -64,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     traj = solve_clip(args)
     traj.save(args.out)
-    write_json_atomic(traj.report, args.report)
+    atomic_write_json(args.report, traj.report, sort_keys=True)
     r = traj.report
     print(
         f"{args.clip}: rig {r['rig']}, {r['frames']} frames at {r['fps']:.1f} fps, joint error mean "

@@ -17,11 +17,11 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from pedrec.atomic import atomic_write as atomic_write_text
+from pedrec.atomic import atomic_write
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import phi_to_mebow
 from pedrec.skeleton import COCO17_NAMES, COCO17_TO_PEDREC, JOINT_INDEX, JOINT_NAMES, LIMBS
-from simgen.export.common import atomic_write_bytes, frame_locations, image_extension, open_dataset
+from simgen.export.common import frame_locations, image_extension, open_dataset
 
 #: The COCO person skeleton (limbs between keypoints), by name; written 1-based as COCO does.
 COCO_SKELETON_NAMES: tuple[tuple[str, str], ...] = (
@@ -191,7 +191,7 @@ def _write_images(reader: DatasetReader, images_dir: Path, file_names: list[str]
         with h5py.File(reader.root / s.name, "r") as f:
             images = f["frames/image"]
             for g in np.flatnonzero(locations[:, 0] == shard):
-                atomic_write_bytes(images_dir / file_names[g], images[int(locations[g, 1])].tobytes())
+                atomic_write(images_dir / file_names[g], images[int(locations[g, 1])].tobytes())
                 written += 1
     return written
 
@@ -217,7 +217,7 @@ def export_coco(
     finally:
         reader.close()
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out_path, json.dumps(coco, separators=(",", ":")) + "\n")
+    atomic_write(out_path, json.dumps(coco, separators=(",", ":")) + "\n")
     return CocoExportResult(
         out_path, img_dir if write_images else None, len(coco["images"]), len(coco["annotations"]), written
     )

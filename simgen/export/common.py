@@ -1,4 +1,4 @@
-"""Helpers shared by the exporters and `simgen show`: opening a dataset, frame lookup, atomic writes."""
+"""Helpers shared by the exporters and `simgen show`: opening a dataset, frame lookup, image types."""
 
 from __future__ import annotations
 
@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.atomic import atomic_write
 from pedrec.dataset.reader import DatasetReader
 
 
@@ -32,9 +31,3 @@ def image_extension(data: bytes) -> str:
     if data[:3] == b"\xff\xd8\xff":
         return ".jpg"
     raise ValueError(f"encoded image is neither PNG nor JPEG (starts with {data[:8]!r})")
-
-
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    """Write `data` under a temporary name beside `path`, then rename it into place."""
-    atomic_write(path, data)
-

@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.dataset.spec import KINDS, detect_kind
+from pedrec.dataset.kinds import open_kind
+from pedrec.dataset.spec import parse_spec
 from pedrec.skeleton import NUM_JOINTS
 
 #: (image RGB, joints_2d (26, 2) px, joints valid (26,), bbox (4,) xywh) for one record.
@@ -240,18 +241,6 @@ def from_mebow_only(path: str | os.PathLike, name: str | None = None) -> Dataset
 # --- dispatch ---------------------------------------------------------------------------------
 
 
-def parse_spec(spec: str) -> tuple[str | None, str | None, Path]:
-    """'[NAME=][KIND:]PATH' -> (name, kind, path)."""
-    name = None
-    if "=" in spec and not spec.startswith(("/", ".")):
-        name, spec = spec.split("=", 1)
-    kind = None
-    head, sep, rest = spec.partition(":")
-    if sep and head in KINDS:
-        kind, spec = head, rest
-    return name, kind, Path(spec)
-
-
 @dataclass
 class OpenOptions:
     """How to open real datasets (the `simgen stats` options)."""
@@ -265,47 +254,25 @@ class OpenOptions:
 
 
 def open_dataset(spec: str, options: OpenOptions | None = None) -> DatasetLabels:
-    """Labels of one dataset given as '[NAME=][KIND:]PATH' (KIND guessed when absent).
+    """Labels of one dataset spec, ``[NAME=][KIND:]PATH[:IMAGES][,key=value...]`` as `pedrec eval` reads it
+    (:mod:`pedrec.dataset.spec`; KIND guessed when absent), opened through :mod:`pedrec.dataset.kinds`.
 
-    pedrec: a dataset directory. coco: a COCO keypoints JSON. mebow: a MEBOW orientation JSON, joined
-    with the COCO annotations `options.mebow_coco` when given, else orientation-only statistics.
-    real_persons: a persons.json list. h36m: an mmpose-layout root folder or one h36m_*.npz file.
-    tud: the TUD multiview pedestrians folder (split `options.tud_split`).
+    The spec's own options win over `options`. pedrec: read from the shards directly. mebow: joined with its
+    COCO annotations (``coco=`` or `options.mebow_coco`) when given, else orientation-only statistics.
     """
     opt = options or OpenOptions()
-    name, kind, path = parse_spec(spec)
-    kind = kind or detect_kind(path)
-    if kind == "pedrec":
-        return from_pedrec(path, name)
-    if kind == "coco":
-        from pedrec.dataset.coco import CocoKeypoints
-
-        ds = CocoKeypoints(path, opt.coco_images or path.parent)
-        return from_samples(ds, name or path.stem, "coco", str(path))
-    if kind == "mebow":
-        if opt.mebow_coco is None:
-            return from_mebow_only(path, name)
-        from pedrec.dataset.coco import CocoKeypoints
-
-        ann = Path(opt.mebow_coco)
-        ds = CocoKeypoints(ann, opt.coco_images or ann.parent, orientations=path, require_orientation=True)
-        return from_samples(ds, name or path.stem, "mebow", str(path))
-    if kind == "real_persons":
-        from pedrec.dataset.real_persons import RealPersons
-
-        return from_samples(RealPersons(path), name or path.stem, "real_persons", str(path))
-    if kind == "h36m":
-        return from_samples(_open_h36m(path, opt), name or "h36m", "h36m", str(path))
-    if kind == "tud":
-        from pedrec.dataset.tud import TudMultiview
-
-        ds = TudMultiview(path, split=opt.tud_split)
-        return from_samples(ds, name or f"tud_{opt.tud_split}", "tud", str(path))
-    raise ValueError(f"unknown dataset kind {kind!r}; expected one of {', '.join(KINDS)}")
-
-
-def _open_h36m(path: Path, opt: OpenOptions):
-    """H36M from a root folder (split/fps from the options) or one annotation npz; cameras.pkl is optional."""
-    from pedrec.dataset.h36m import H36M
-
-    return H36M.open(path, split=opt.h36m_split, fps=opt.h36m_fps, subsample=opt.h36m_subsample)
+    s = parse_spec(spec)
+    if s.kind == "pedrec":
+        return from_pedrec(s.path, s.name)
+    defaults: dict[str, dict[str, str]] = {
+        "mebow": {"coco": str(opt.mebow_coco)} if opt.mebow_coco is not None else {},
+        "h36m": {"split": opt.h36m_split, "fps": str(opt.h36m_fps), "subsample": str(opt.h36m_subsample)},
+        "tud": {"split": opt.tud_split},
+    }
+    kind_options = {**defaults.get(s.kind, {}), **s.options}
+    if s.kind == "mebow" and not kind_options.get("coco"):
+        return from_mebow_only(s.path, s.name)
+    images = s.images or (opt.coco_images if s.kind in ("coco", "mebow") else None)
+    samples = open_kind(s.kind, s.path, images, kind_options)
+    default_name = {"h36m": "h36m", "tud": f"tud_{kind_options.get('split')}"}.get(s.kind, s.path.stem)
+    return from_samples(samples, s.name or default_name, s.kind, str(s.path))

@@ -58,10 +58,6 @@ def _unique_names(datasets: list[DatasetLabels]) -> None:
             seen[base] = 1
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    atomic_write(path, text)
-
-
 def _num(value: float | int | None, digits: int = 0) -> str:
     if value is None:
         return "-"
@@ -254,9 +250,9 @@ def write_report(
         "timing_s": {"statistics": round(t_stats, 4), "total": round(time.perf_counter() - t0, 4)},
     }
     blocks = build_blocks(all_stats, comparison, figures, compare_figs)
-    _atomic_write(out / "stats.json", json.dumps(result, indent=1) + "\n")
-    _atomic_write(out / "report.md", render_markdown(blocks))
-    _atomic_write(out / "report.html", render_html(blocks, out))
+    atomic_write(out / "stats.json", json.dumps(result, indent=1) + "\n")
+    atomic_write(out / "report.md", render_markdown(blocks))
+    atomic_write(out / "report.html", render_html(blocks, out))
     return result
 
 
