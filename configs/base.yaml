@@ -7,7 +7,6 @@ out: runs/pedrec
 device: auto
 precision: amp            # fp16 autocast + grad scaling on GPU (bf16 autocast when run on a CPU)
 channels_last: true
-orientation_frame: camera # the paper's frame; "allocentric" trains relative to the viewing ray
 data:
   train:
     - {kind: coco, name: coco, path: ../data/coco/annotations/person_keypoints_train2017.json,
@@ -27,6 +26,7 @@ model:
   input_height: 256
   input_width: 192
   orientation_loss: bins_ce
+  orientation_frame: camera # the paper's frame; "allocentric" trains relative to the viewing ray
 augment: {enabled: true, scale: 0.25, rotation_deg: 30.0, rotation_prob: 0.5, flip_prob: 0.5}
 optim: {weight_decay: 0.01, pct_start: 0.3, div_factor: 25.0, final_div_factor: 10000.0, freeze_bn: true}
 # One cycle = 10 epochs with the backbone frozen (1cycle to lr) + 5 unfrozen (backbone_lr / unfrozen_lr),

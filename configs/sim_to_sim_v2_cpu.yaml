@@ -5,7 +5,7 @@
 inherit: sim_to_sim_cpu.yaml
 name: sim_to_sim_v2_cpu
 out: runs/sim_to_sim_v2_cpu
-orientation_frame: allocentric   # a crop does not show its viewing ray (docs/training.md)
+model: {orientation_frame: allocentric}   # a crop does not show its viewing ray (docs/training.md)
 data:
   # weights follow the sets' sizes (thousands of person-frames), falls twice over
   train:

@@ -38,17 +38,17 @@ train "$RUN2" --config configs/sim_to_sim_cpu.yaml --set "out=$RUN2" --set "init
   --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 2.0}"
 
 # Cycle 3: more and more varied training data (plazas with parked cars, poles, trees, bins and hydrants that
-# occlude people), and orientation learned relative to the viewing ray (orientation_frame: allocentric): a crop
+# occlude people), and orientation learned relative to the viewing ray (model.orientation_frame: allocentric): a crop
 # cannot show where in the image it was cut, so camera-frame phi is off by the ray angle (up to 30 deg at a
 # wide-angle image's edge). At evaluation the prediction goes back to the camera frame through the predicted
-# hip pixel and the image's K (pedrec.eval.evaluate), as at inference time.
+# hip pixel and the image's K (pedrec.eval.inference), as at inference time.
 set_circle3
 set_rom3
 RUN3=${RUN}_c3
 # Source weights roughly follow the sets' sizes (thousands of person-frames); validation during training is
 # monitoring only (the reported numbers come from pedrec eval on the whole set with last.pt).
 ALLOCENTRIC_DATA=(
-  --set orientation_frame=allocentric --set data.val.0.max_samples=256
+  --set model.orientation_frame=allocentric --set data.val.0.max_samples=256
   --set data.train.0.weight=1.2 --set data.train.1.weight=2.8
   --set "data.train.2={kind: pedrec, name: sim_rom2, path: ../$OUT/rom2, weight: 1.2}"
   --set "data.train.3={kind: pedrec, name: sim_circle2, path: ../$OUT/circle2, weight: 3.0}"

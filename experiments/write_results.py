@@ -68,7 +68,9 @@ def _train_sets(run: Path) -> list[str]:
 
 
 def _orientation_frame(run: Path) -> str:
-    return str(_run_config(run).get("orientation_frame", "camera"))
+    """model.orientation_frame of a run's config.yaml (top-level orientation_frame in runs made before it moved)."""
+    cfg = _run_config(run)
+    return str(cfg.get("model", {}).get("orientation_frame") or cfg.get("orientation_frame", "camera"))
 
 
 def _table(rows: list[dict], key: str) -> list[str]:

@@ -12,29 +12,7 @@ from pedrec.draw import annotate_image, orientation_vector, skeleton_3d_view
 from pedrec.predict import load_boxes, load_detector
 from pedrec.skeleton import JOINT_NAMES, NUM_JOINTS
 
-
-@pytest.fixture(scope="module", autouse=True)
-def one_torch_thread():
-    """Tiny models run far faster on one thread on a shared CPU; restored afterwards."""
-    import torch
-
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
-
-
-@pytest.fixture(scope="module")
-def tiny_checkpoint(tmp_path_factory):
-    import torch
-
-    from pedrec.nn import checkpoint
-    from pedrec.nn.config import ModelConfig
-    from pedrec.nn.model import PedRecNet
-
-    torch.manual_seed(0)
-    cfg = ModelConfig(backbone="resnet18", input_height=64, input_width=64, deconv_channels=8)
-    return checkpoint.save(tmp_path_factory.mktemp("ckpt") / "tiny.pt", PedRecNet(cfg), cfg, {})
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def _image(path, w=160, h=120, seed=0):
@@ -177,16 +155,15 @@ def test_orientation_arrows_and_overlays():
     assert (out[:, -100:] > 0).any()  # the 3D inset at the right edge
 
 
-def test_allocentric_checkpoint_phi_is_turned_into_the_camera_frame(tiny_checkpoint, tmp_path):
+def test_allocentric_checkpoint_phi_is_turned_into_the_camera_frame(tiny_checkpoint, make_tiny_checkpoint,
+                                                                     tmp_path):
     import torch
 
     from pedrec.cli import main
     from pedrec.geometry import angular_error, intrinsics_from_fovy, pixel_ray, ray_azimuth
-    from pedrec.nn import checkpoint
     from pedrec.skeleton import ROOT_JOINT
 
-    model, _ = checkpoint.load(tiny_checkpoint)
-    allo = checkpoint.save(tmp_path / "allo.pt", model, model.config, {"orientation_frame": "allocentric"})
+    allo = make_tiny_checkpoint("allocentric")  # the same weights, trained (as it were) on allocentric phi
     img = _image(tmp_path / "a.png")
     boxes = tmp_path / "boxes.json"
     boxes.write_text(json.dumps([{"image": "a.png", "bbox": [5, 10, 40, 90]},

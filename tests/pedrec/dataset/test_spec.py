@@ -57,6 +57,6 @@ def test_open_samples_of_each_shared_kind(shared_data, tmp_path):
         open_samples(f"coco:{ann},min_keypoints=x")
     ds, spec = open_samples(str(shared_data / "real_persons" / "persons.json"))
     assert spec.kind == "real_persons" and len(ds) == 104
-    with pytest.raises(ValueError, match="needs ,coco="):
+    with pytest.raises(ValueError, match="needs the option coco="):
         (tmp_path / "hoe.json").write_text(json.dumps({"785_442619": 10}))
         open_samples(f"mebow:{tmp_path / 'hoe.json'}")

@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 
 from pedrec.eval.breakdown import action_breakdown, distance_bands, distance_breakdown
+from pedrec.eval.decode import Predictions
+from pedrec.eval.labels import GroundTruth
 from pedrec.eval.summary import metrics_dict, per_sample_errors
 from pedrec.eval.tables import markdown_table
 from pedrec.skeleton import NUM_JOINTS, ROOT_JOINT
@@ -43,19 +45,23 @@ def _case(n: int = 6):
     return gt3, pred3, body_gt, body_pred, head_gt, head_pred
 
 
+def _pair(pred3, gt3, body_pred, body_gt, head_pred, head_gt, **flags):
+    """Predictions and labels with 3D and orientation labels (flags: has_* / valid overrides), no 2D labels."""
+    n = len(gt3)
+    no_2d = np.zeros((n, NUM_JOINTS), bool)
+    pred = Predictions(np.zeros((n, NUM_JOINTS, 2)), pred3, np.zeros((n, NUM_JOINTS)), body_pred, head_pred)
+    labels = {"joints_2d": np.zeros((n, NUM_JOINTS, 2)), "joints_2d_valid": no_2d, "joints_3d": gt3,
+              "joints_3d_valid": np.ones((n, NUM_JOINTS), bool), "visibility": no_2d, "visibility_supported": no_2d,
+              "body": body_gt, "head": head_gt}
+    labels |= {f"has_{part}_{angle}": np.ones(n, bool) for part in ("body", "head") for angle in ("theta", "phi")}
+    return pred, GroundTruth(**(labels | flags))
+
+
 def test_metrics_dict_values_and_nulls():
     gt3, pred3, body_gt, body_pred, head_gt, head_pred = _case()
     phi_valid = np.array([True, True, True, True, True, False])
-    out = metrics_dict(
-        joints_3d_pred=pred3,
-        joints_3d_gt=gt3,
-        actions=["a", "a", "a", "b", "b", "b"],
-        body_pred=body_pred,
-        body_gt=body_gt,
-        body_phi_valid=phi_valid,
-        head_pred=head_pred,
-        head_gt=head_gt,
-    )
+    pred, gt = _pair(pred3, gt3, body_pred, body_gt, head_pred, head_gt, has_body_phi=phi_valid)
+    out = metrics_dict(pred, gt, actions=["a", "a", "a", "b", "b", "b"])
     for key in REQUIRED_KEYS:
         assert key in out
     json.dumps(out)  # plain JSON types only
@@ -77,9 +83,13 @@ def test_metrics_dict_values_and_nulls():
 
 
 def test_metrics_dict_without_anything_is_all_null():
-    out = metrics_dict()
+    z = np.zeros((0, NUM_JOINTS, 3))
+    out = metrics_dict(*_pair(z, z, np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2))))
     assert out["mpjpe_mm"] is None and out["body_phi_mae"] is None and out["head_phi_acc45"] is None
-    assert out["body_phi_n"] == 0
+    assert out["body_phi_n"] == 0 and out["pck_0_2"] is None and out["visibility_acc"] is None
+    with pytest.raises(ValueError, match="2 predictions but 0 labels"):
+        n2 = np.zeros((2, NUM_JOINTS, 3))
+        metrics_dict(_pair(n2, n2, *[np.zeros((2, 2))] * 4)[0], _pair(z, z, *[np.zeros((0, 2))] * 4)[1])
 
 
 def test_metrics_dict_with_coco(shared_data):
@@ -89,7 +99,11 @@ def test_metrics_dict_with_coco(shared_data):
     by_id = {a["id"]: a for a in gt["annotations"]}
     kp = np.stack([np.asarray(by_id[i]["keypoints"], float).reshape(17, 3) for i in evaluable_annotation_ids(gt)])
     kp[:, :, 2] = 0.9
-    out = metrics_dict(coco_gt=gt, coco_keypoints=kp, joints_2d_pred=kp[..., :2], joints_2d_gt=kp[..., :2])
+    n, z3, o = len(kp), np.zeros((len(kp), NUM_JOINTS, 3)), np.zeros((len(kp), 2))
+    pred, labels = _pair(z3, z3, o, o, o, o, joints_3d_valid=np.zeros((n, NUM_JOINTS), bool))
+    pred.joints_2d, labels.joints_2d, labels.joints_2d_valid = kp[..., :2], kp[..., :2], np.ones((n, 17), bool)
+    pred.visibility = labels.visibility = labels.visibility_supported = np.zeros((n, 17))
+    out = metrics_dict(pred, labels, coco_gt=gt, coco_keypoints=kp)
     assert out["coco_ap"] == pytest.approx(1.0)
     assert out["pck_0_05"] == pytest.approx(1.0)
 
@@ -104,7 +118,9 @@ def test_distance_bands():
 
 def test_breakdown_tables():
     gt3, pred3, body_gt, body_pred, head_gt, head_pred = _case()
-    per = per_sample_errors(n=6, joints_3d_pred=pred3, joints_3d_gt=gt3, body_pred=body_pred, body_gt=body_gt)
+    no = np.zeros(6, bool)
+    per = per_sample_errors(*_pair(pred3, gt3, body_pred, body_gt, head_pred, head_gt, has_head_theta=no,
+                                   has_head_phi=no), joint_set="h36m17")
     np.testing.assert_allclose(per["mpjpe_mm"], np.arange(6) * 10.0 * 16 / 17)
     assert np.isnan(per["head_phi_err"]).all()
     positions = np.array([[0, 0, 3000], [0, 0, 4000], [0, 0, 7000], [0, 0, 8000], [0, 0, 30000], [0, 0, 31000.0]])

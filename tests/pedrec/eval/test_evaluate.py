@@ -11,7 +11,7 @@ from pedrec.codecs import encode_joints_3d, encode_orientation
 from pedrec.dataset.spec import open_samples, parse_spec
 from pedrec.dataset.testing import make_dataset
 from pedrec.eval.decode import Predictions, circular_mean_deg, decode_outputs, merge_flip, unflip_predictions
-from pedrec.eval.evaluate import evaluate_samples, orientation_frame_of
+from pedrec.eval.evaluate import evaluate_samples
 from pedrec.geometry import (
     angular_error,
     camera_to_allocentric_phi,
@@ -23,6 +23,8 @@ from pedrec.skeleton import FLIP_PERMUTATION, NUM_JOINTS
 from pedrec.transforms.augment import AugmentParams, encode_sample
 from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, crop_affine, transform_points
 
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
+
 INPUT = (64, 48)
 REQUIRED_KEYS = ("mpjpe_mm", "pmpjpe_mm", "body_phi_acc22_5", "body_phi_acc45", "body_phi_mae", "head_phi_acc22_5",
                  "head_phi_acc45", "head_phi_mae", "coco_ap")
@@ -33,11 +35,13 @@ class Oracle:
 
     Crops arrive as [B normal] or [B normal, B flipped]; it encodes the labels of the same crops (computed
     with the crop functions independently of pedrec.eval) so that a correct decode path gives perfect scores.
+    With `allocentric` it returns ray-relative phi and says so in ``orientation_frame``.
     """
 
     def __init__(self, samples, flip_test=False, allocentric=False, input_size=INPUT):
         self.samples, self.flip_test, self.allocentric = list(samples), flip_test, allocentric
         self.input_size, self.cursor, self.calls = input_size, 0, 0
+        self.orientation_frame = "allocentric" if allocentric else "camera"
 
     def _encode(self, s, flip):
         h, w = self.input_size
@@ -78,30 +82,6 @@ class ShiftedOracle(Oracle):
 @pytest.fixture(scope="module")
 def sim_dir(tmp_path_factory):
     return make_dataset(tmp_path_factory.mktemp("sim") / "ds", frames=3, persons_per_frame=2, shards=1)
-
-
-@pytest.fixture(scope="module", autouse=True)
-def one_torch_thread():
-    """Tiny models run far faster on one thread on a shared CPU; restored afterwards."""
-    import torch
-
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
-
-
-@pytest.fixture(scope="module")
-def tiny_checkpoint(tmp_path_factory):
-    import torch
-
-    from pedrec.nn import checkpoint
-    from pedrec.nn.config import ModelConfig
-    from pedrec.nn.model import PedRecNet
-
-    torch.manual_seed(0)
-    cfg = ModelConfig(backbone="resnet18", input_height=64, input_width=64, deconv_channels=8)
-    return checkpoint.save(tmp_path_factory.mktemp("ckpt") / "tiny.pt", PedRecNet(cfg), cfg, {"epoch": 1})
 
 
 def _samples(path):
@@ -196,28 +176,69 @@ def test_oracle_gets_perfect_scores_on_sim_data(sim_dir, flip_test, workers):
     assert r.tables["distance"][-1]["n"] == 6
 
 
-def test_allocentric_checkpoint_is_converted_to_camera_frame(sim_dir):
+def test_allocentric_predictor_is_converted_to_camera_frame(sim_dir):
     samples = _samples(sim_dir)
-    assert orientation_frame_of({"train_config": {"orientation_frame": "allocentric"}}) == "allocentric"
-    assert orientation_frame_of({"config": {"orientation_frame": "allocentric", "seed": 0}}) == "allocentric"
-    assert orientation_frame_of({}) == "camera"
-    with pytest.raises(ValueError, match="orientation_frame"):
-        orientation_frame_of({"orientation_frame": "world"})
-    r = evaluate_samples(Oracle(samples, allocentric=True), samples, "pedrec", orientation_frame="allocentric",
-                         progress=False)
+    r = evaluate_samples(Oracle(samples, allocentric=True), samples, "pedrec", progress=False)
+    assert r.metrics["orientation_frame"] == "allocentric" and r.orientation_frame == "allocentric"
     assert r.metrics["body_phi_mae"] < 1e-3 and r.metrics["head_phi_acc5"] == 1.0
     assert r.metrics["allocentric_body_phi_mae"] < 1e-3 and r.metrics["allocentric_head_phi_n"] == 6
+    # The predictions keep the model's own phi beside the camera-frame one.
+    own = np.array([camera_to_allocentric_phi(s.body_orientation[1], s.env_position) for s in samples])
+    assert np.all(angular_error(r.predictions.model_phi[:, 0], own) < 1e-3)
+    assert np.all(angular_error(r.predictions.body[:, 1], [s.body_orientation[1] for s in samples]) < 1e-3)
     # The ray comes from the predicted hip pixel and K (what inference has), not from the GT 3D position:
     # a 2D prediction shifted sideways turns the converted phi by the ray's change, while the raw
     # allocentric output still scores perfectly.
     assert r.metrics["allocentric_rays_from_predicted_hip"] == 6
-    shifted = evaluate_samples(ShiftedOracle(samples, allocentric=True), samples, "pedrec",
-                               orientation_frame="allocentric", progress=False)
+    shifted = evaluate_samples(ShiftedOracle(samples, allocentric=True), samples, "pedrec", progress=False)
     assert shifted.metrics["allocentric_body_phi_mae"] < 1e-3
     assert 0.05 < shifted.metrics["body_phi_mae"] < 10.0
     # Read as camera-frame angles, the same allocentric outputs are wrong for off-centre persons.
-    wrong = evaluate_samples(Oracle(samples, allocentric=True), samples, "pedrec", progress=False)
-    assert wrong.metrics["body_phi_mae"] > 1.0
+    wrong = Oracle(samples, allocentric=True)
+    wrong.orientation_frame = "camera"
+    m = evaluate_samples(wrong, samples, "pedrec", progress=False).metrics
+    assert m["body_phi_mae"] > 1.0 and "allocentric_body_phi_mae" not in m
+    # A camera-frame predictor's predictions carry no second copy of phi.
+    assert evaluate_samples(Oracle(samples), samples, "pedrec", progress=False).predictions.model_phi is None
+
+
+def test_eval_of_an_allocentric_checkpoint_reports_both_frames(sim_dir, make_tiny_checkpoint, tmp_path):
+    from pedrec.cli import main
+
+    out = tmp_path / "allo"
+    assert main(["eval", "--checkpoint", str(make_tiny_checkpoint("allocentric")), "--data", str(sim_dir),
+                 "--out", str(out), "--no-progress"]) == 0
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["orientation_frame"] == "allocentric" and m["allocentric_rays_from_predicted_hip"] == 6
+    assert 0.0 <= m["allocentric_body_phi_mae"] <= 180.0
+    with np.load(out / "predictions.npz", allow_pickle=False) as z:
+        gt_own = camera_to_allocentric_phi(z["gt_body"][:, 1], z["gt_position"])
+        own = angular_error(z["pred_body_phi_allocentric"], gt_own).mean()
+        assert abs(own - m["allocentric_body_phi_mae"]) < 1e-9
+        # the camera-frame phi is the model's phi turned through the ray of the predicted hip pixel
+        assert not np.allclose(z["pred_body"][:, 1], z["pred_body_phi_allocentric"])
+
+
+def test_old_checkpoint_evaluates_as_before(sim_dir, make_tiny_checkpoint, tmp_path):
+    """The compatibility read: a checkpoint written before orientation_frame was a model setting (the frame in
+    extra["config"]) gives the same metrics as the same weights saved today."""
+    import torch
+
+    from pedrec.cli import main
+
+    new = make_tiny_checkpoint("allocentric")
+    data = torch.load(new, weights_only=True)
+    data["model_config"].pop("orientation_frame")
+    data["extra"] = {"config": {"orientation_frame": "allocentric", "seed": 0}}
+    old = tmp_path / "old.pt"
+    torch.save(data, old)
+    metrics = {}
+    for name, ckpt in (("new", new), ("old", old)):
+        assert main(["eval", "--checkpoint", str(ckpt), "--data", str(sim_dir), "--out", str(tmp_path / name),
+                     "--no-progress"]) == 0
+        metrics[name] = json.loads((tmp_path / name / "metrics.json").read_text())
+        metrics[name].pop("info")
+    assert metrics["old"] == metrics["new"] and metrics["old"]["orientation_frame"] == "allocentric"
 
 
 def test_coco_spec_oracle_ap_is_one_also_on_a_subset(shared_data):
@@ -317,13 +338,12 @@ def test_eval_cli_writes_metrics_report_and_predictions(sim_dir, tiny_checkpoint
 def test_sim2real_oracle_scores_and_contact_sheet(shared_data, tmp_path):
     import cv2
 
-    from pedrec.dataset.coco import CocoKeypoints
-    from pedrec.dataset.real_persons import RealPersons
+    from pedrec.dataset.kinds import open_kind
     from pedrec.eval.sim2real import orientation_contact_sheet, real_2d_metrics
 
     ann = shared_data / "coco_sample" / "test_coco.json"
     persons = shared_data / "real_persons" / "persons.json"
-    coco, real = CocoKeypoints(ann, ann.parent), RealPersons(persons)
+    coco, real = open_kind("coco", ann), open_kind("real_persons", persons)
     with_kp = [real[i] for i in range(len(real)) if real[i].has_2d]
     oracle = Oracle([coco[i] for i in range(len(coco))] + with_kp)
     r = real_2d_metrics(oracle, ann, ann.parent, persons)

@@ -79,3 +79,44 @@ def test_save_rejects_values_weights_only_load_would_refuse(tmp_path, tiny_confi
     sched = torch.optim.lr_scheduler.OneCycleLR(sched_opt, max_lr=0.1, total_steps=10)
     checkpoint.save(tmp_path / "ck.pt", model, tiny_config, {"scheduler": sched.state_dict()})
     assert checkpoint.load(tmp_path / "ck.pt")[1]["scheduler"]["total_steps"] == 10
+
+
+def _save_legacy(path, model, cfg, extra):
+    """A checkpoint as pedrec wrote it before orientation_frame was a model setting: the model config without
+    the key, the frame (if any) somewhere in extra."""
+    legacy_config = {k: v for k, v in cfg.to_dict().items() if k != "orientation_frame"}
+    torch.save({"format": checkpoint.FORMAT, "version": 1, "model_config": legacy_config,
+                "model_state": model.state_dict(), "extra": extra}, path)
+    return path
+
+
+def test_legacy_checkpoint_takes_its_orientation_frame_from_extra(tmp_path, tiny_config):
+    model = PedRecNet(tiny_config).eval()
+    train_config = {"seed": 0, "orientation_frame": "allocentric", "model": {"backbone": "resnet18"}}
+    cases = [
+        ({"config": train_config}, "allocentric"),  # pedrec.train's checkpoints: the TrainConfig dict
+        ({"train_config": {"orientation_frame": "allocentric"}}, "allocentric"),
+        ({"orientation_frame": "allocentric"}, "allocentric"),
+        ({"config": {"seed": 0}, "epoch": 3}, "camera"),  # no frame recorded: the camera frame
+    ]
+    x = torch.randn(1, 3, 64, 64)
+    with torch.no_grad():
+        expected = model(x).orientation
+    for i, (extra, frame) in enumerate(cases):
+        loaded, got = checkpoint.load(_save_legacy(tmp_path / f"old{i}.pt", model, tiny_config, extra))
+        assert loaded.config.orientation_frame == frame, extra
+        assert loaded.config == ModelConfig(**{**tiny_config.to_dict(), "orientation_frame": frame})
+        with torch.no_grad():
+            torch.testing.assert_close(loaded(x).orientation, expected, rtol=0, atol=0)
+    # the trainer config inside moves the frame to its model section, so --resume compares like with like
+    got = checkpoint.read(tmp_path / "old0.pt")["extra"]["config"]
+    assert "orientation_frame" not in got
+    assert got["model"] == {"backbone": "resnet18", "orientation_frame": "allocentric"}
+    # a frame the model does not know fails naming the file
+    bad = _save_legacy(tmp_path / "bad.pt", model, tiny_config, {"orientation_frame": "world"})
+    with pytest.raises(ValueError, match="bad.pt: bad model_config: model config: orientation_frame must be one of"):
+        checkpoint.load(bad)
+    # a current checkpoint keeps its own frame whatever its extra says
+    cfg = ModelConfig(**{**tiny_config.to_dict(), "orientation_frame": "allocentric"})
+    new = checkpoint.save(tmp_path / "new.pt", PedRecNet(cfg), cfg, {"orientation_frame": "camera"})
+    assert checkpoint.load(new)[0].config.orientation_frame == "allocentric"

@@ -3,7 +3,7 @@ import pytest
 import torch
 
 from pedrec.dataset.reader import DatasetReader
-from pedrec.geometry import allocentric_to_camera_phi, angular_error, camera_to_allocentric_phi
+from pedrec.geometry import allocentric_to_camera_phi, angular_error, camera_to_allocentric_phi, change_phi_frame
 from pedrec.train.config import AugmentSettings, DataConfig, DatasetConfig
 from pedrec.train.data import (
     MixSampler,
@@ -12,8 +12,8 @@ from pedrec.train.data import (
     mask_tasks,
     plan_epoch,
     source_counts,
-    to_frame,
 )
+from pedrec.transforms.augment import to_model_frame
 
 
 def test_source_counts_follow_weights_exactly():
@@ -86,19 +86,28 @@ def test_allocentric_labels_round_trip(tiny_dataset):
     reader = DatasetReader(tiny_dataset)
     for i in range(len(reader)):
         s = reader.sample(i)
-        allo, hip = to_frame(s, "allocentric")
+        allo, hip = to_model_frame(s, "allocentric")
         assert hip is not None and np.allclose(hip, s.env_position)
         expected = camera_to_allocentric_phi(s.body_orientation[1], s.env_position)
         assert allo.body_orientation[1] == pytest.approx(float(expected))
         assert allo.body_orientation[0] == pytest.approx(float(s.body_orientation[0]))  # theta unchanged
         back = allocentric_to_camera_phi(allo.head_orientation[1], hip)
         assert float(angular_error(back, s.head_orientation[1])) < 1e-3
-        cam, _ = to_frame(s, "camera")
+        cam, _ = to_model_frame(s, "camera")
         assert cam is s
     # off-centre people differ from their camera label by the ray angle
-    shifts = [angular_error(to_frame(reader.sample(i), "allocentric")[0].body_orientation[1],
+    shifts = [angular_error(to_model_frame(reader.sample(i), "allocentric")[0].body_orientation[1],
                             reader.sample(i).body_orientation[1]) for i in range(len(reader))]
     assert max(shifts) > 1.0
+    # the one conversion: to the model frame and back, identity within a frame, unknown frames refused
+    s = reader.sample(0)
+    phi, hip = s.body_orientation[1], s.env_position
+    allo = change_phi_frame(phi, hip, "camera", "allocentric")
+    assert allo == pytest.approx(float(camera_to_allocentric_phi(phi, hip)))
+    assert change_phi_frame(allo, hip, "allocentric", "camera") == pytest.approx(float(phi), abs=1e-9)
+    assert change_phi_frame(phi, hip, "camera", "camera") == pytest.approx(float(phi))
+    with pytest.raises(ValueError, match="target frame must be one of camera, allocentric"):
+        change_phi_frame(phi, hip, "camera", "world")
 
 
 def test_mask_tasks_clears_only_disabled_flags():

@@ -25,6 +25,10 @@ def test_errors_name_file_and_key(tmp_path):
         ({"data": {"train": [{"path": "x", "weight": -1}]}}, "data.train[0].weight"),
         ({**good, "stages": [{"datasets": ["nope"]}]}, "stages[0].datasets"),
         ({**good, "model": {"input_height": 50}}, "model"),
+        ({**good, "model": {"orientation_frame": "world"}}, "model.orientation_frame"),
+        ({**good, "orientation_frame": "allocentric"}, "orientation_frame"),  # now model.orientation_frame
+        ({"data": {"train": [{"kind": "h36m2", "path": "x"}]}}, "data.train[0].kind"),
+        ({"data": {"train": [{"kind": "pedrec", "path": "x", "mebow": "m.json"}]}}, "data.train[0]"),
     ]
     for data, key in cases:
         path = _write(tmp_path / "c.yaml", data)

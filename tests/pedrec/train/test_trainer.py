@@ -43,7 +43,7 @@ def test_resume_gives_identical_weights(tiny_config, tmp_path):
 
 def test_run_folder_protocol_metrics_and_tensorboard(tiny_config, tmp_path):
     out = tmp_path / "run"
-    cfg = tiny_config(tensorboard=True, orientation_frame="allocentric")
+    cfg = tiny_config(tensorboard=True, model={"orientation_frame": "allocentric"})
     hist = train(cfg, out, log=lambda *_: None)
     names = {p.name for p in out.iterdir()}
     assert {"config.yaml", "last.pt", "best.pt", "metrics.jsonl", "protocol.md", "tensorboard"} <= names
@@ -61,6 +61,7 @@ def test_run_folder_protocol_metrics_and_tensorboard(tiny_config, tmp_path):
                    "orientation frame | allocentric", "val/body_phi_mae", f"{val['val/body_phi_mae']:.4g}"):
         assert needle in text, needle
     model, extra = model_checkpoint.load(out / "last.pt")
+    assert model.config.orientation_frame == "allocentric"  # the frame travels with the weights
     assert model.config.input_width == 32 and set(extra["sigmas"]) == {"joints_2d", "joints_3d", "orientation",
                                                                        "visibility"}
 
