@@ -10,7 +10,7 @@ import pytest
 
 from pedrec.skeleton import JOINT_INDEX
 from simgen.stats.compute import compare, dataset_stats, histogram_overlap, normalized_entropy, phi_histogram
-from simgen.stats.labels import OpenOptions, from_pedrec, open_dataset, parse_spec
+from simgen.stats.labels import OpenOptions, from_pedrec, open_dataset
 
 
 @pytest.fixture
@@ -122,6 +122,8 @@ def test_mebow_orientation_file(tmp_path, shared_data):
     assert alone["histograms"]["body_phi"]["counts"][9] == 1
     joined = dataset_stats(open_dataset(str(mebow), OpenOptions(mebow_coco=coco)))
     assert joined["n"] == 3 and joined["b2d_n"] == 3 and joined["body_phi_n"] == 3
+    # the spec grammar of pedrec eval: the COCO file as a spec option
+    assert dataset_stats(open_dataset(f"hoe=mebow:{mebow},coco={coco}")) == {**joined, "name": "hoe"}
 
 
 def test_compare_identical_and_different(constructed, circle):
@@ -136,10 +138,12 @@ def test_compare_identical_and_different(constructed, circle):
     assert sum(diff["body_phi"]["counts"]["known"]) == 4
 
 
-def test_spec_parsing_and_errors(tmp_path):
-    assert parse_spec("sim=pedrec:/data/x") == ("sim", "pedrec", tmp_path.__class__("/data/x"))
-    assert parse_spec("/data/a=b") == (None, None, tmp_path.__class__("/data/a=b"))
-    assert parse_spec("coco:ann.json")[1] == "coco"
+def test_spec_parsing_and_errors(tmp_path, constructed):
+    assert open_dataset(f"sim=pedrec:{constructed}").name == "sim"
+    with pytest.raises(ValueError, match="unknown dataset kind 'pedrek'; known kinds: pedrec, coco, mebow"):
+        open_dataset(f"pedrek:{constructed}")
+    with pytest.raises(ValueError, match=r"unknown option\(s\) \['fps'\] for kind 'tud'"):
+        open_dataset(f"tud:{tmp_path},fps=3")
     with pytest.raises(FileNotFoundError, match="dataset not found"):
         open_dataset(str(tmp_path / "missing"))
     with pytest.raises(ValueError, match="manifest.json"):
