@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 from pathlib import Path
 
 import yaml
+
+from pedrec.atomic import atomic_write, atomic_write_json
 
 #: The paper's SIM-trained numbers on SIM-C01 (../shared/reference/pedrec-reference.md).
 PAPER = {
@@ -131,10 +132,7 @@ def main(argv: list[str] | None = None) -> int:
                                       "tables": hd.get("tables", {})}
     if fresh is not None:
         results["training_distribution"] = {**{k: fresh.get(k) for k in KEYS}, "validation_n": fresh.get("n")}
-    args.out.mkdir(parents=True, exist_ok=True)
-    tmp = args.out / f"results.json.tmp{os.getpid()}"
-    tmp.write_text(json.dumps(results, indent=2) + "\n")
-    os.replace(tmp, args.out / "results.json")
+    atomic_write_json(args.out / "results.json", results)
 
     r = results
     lines = [
@@ -227,7 +225,7 @@ def main(argv: list[str] | None = None) -> int:
     notes = args.notes
     if notes.is_file():  # the run's assessment, kept beside the script so a rerun keeps it
         lines += ["", notes.read_text().rstrip()]
-    (args.out / "results.md").write_text("\n".join(lines) + "\n")
+    atomic_write(args.out / "results.md", "\n".join(lines) + "\n")
     print(f"wrote {args.out / 'results.md'} and {args.out / 'results.json'}")
     return 0
 

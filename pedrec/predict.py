@@ -14,6 +14,7 @@ Boxes come from a JSON file or a detector hook:
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import json
 import os
@@ -24,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from pedrec.atomic import atomic_write_json
+from pedrec.atomic import atomic_path, atomic_write_json
 from pedrec.eval.decode import Predictions
 from pedrec.eval.inference import Predictor, predict_image_boxes, predictor_frame
 from pedrec.geometry import intrinsics_from_fovy
@@ -250,8 +251,7 @@ def run_predict(
             import cv2
 
             frames, writer, video_out = [], None, out / f"{stem}_annotated.mp4"
-            tmp_video = out / f".{stem}_annotated.tmp.mp4"
-            try:
+            with contextlib.ExitStack() as stack:  # the video appears under its name only once complete
                 for index, image, fps in _video_frames(path):
                     if boxes is not None:
                         bxs = boxes.lookup(str(index)) or []
@@ -262,16 +262,14 @@ def run_predict(
                     frames.append({"frame": index, "persons": person_records(pred, bxs)})
                     if draw:
                         if writer is None:
+                            tmp_video = stack.enter_context(atomic_path(video_out, suffix=".tmp.mp4"))
                             h, w = image.shape[:2]
                             writer = cv2.VideoWriter(str(tmp_video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+                            stack.callback(writer.release)  # runs before atomic_path renames
                             if not writer.isOpened():
                                 raise ValueError(f"cannot write video {video_out} (no mp4v encoder)")
                         writer.write(np.ascontiguousarray(annotated(image, bxs, pred)[:, :, ::-1]))
-            finally:
-                if writer is not None:
-                    writer.release()
             if writer is not None:
-                os.replace(tmp_video, video_out)
                 outputs.append(str(video_out))
             atomic_write_json(out / f"{stem}.json", {"video": str(path), "joint_names": list(JOINT_NAMES),
                                                      "frames": frames}, nan_as_null=True)

@@ -73,10 +73,6 @@ def to_device(batch: dict[str, torch.Tensor], device: torch.device, channels_las
     return out
 
 
-def _atomic_jsonl(path: Path, rows: list[dict]) -> None:
-    atomic_write(path, "".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
-
-
 class Trainer:
     """Builds everything from a :class:`TrainConfig`; :meth:`fit` trains the remaining epochs."""
 
@@ -290,7 +286,8 @@ class Trainer:
             score = _score(record)
             best = all(_score(h) >= score for h in self.history[:-1])
             self._save(plan.epoch + 1, best)
-            _atomic_jsonl(self.out / "metrics.jsonl", self.history)
+            atomic_write(self.out / "metrics.jsonl",
+                         "".join(json.dumps(r, sort_keys=True) + "\n" for r in self.history))
             self.write_protocol()
             if self._tb is not None:
                 for k, v in record["val"].items():

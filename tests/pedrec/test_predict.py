@@ -121,6 +121,7 @@ def test_predict_video_writes_annotated_mp4(tiny_checkpoint, tmp_path):
         n += 1
     cap.release()
     assert n == 3
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["clip.json", "clip_annotated.mp4", "summary.json"]
 
 
 def test_boxes_file_errors_name_the_file(tmp_path):
