@@ -42,7 +42,7 @@ class GroundTruth:
     has_body_phi: np.ndarray
     has_head_theta: np.ndarray
     has_head_phi: np.ndarray
-    model_phi: np.ndarray | None = None  # (N, 2) [body, head] phi in the model's frame; None: camera frame
+    model_phi: np.ndarray | None = None  # (N, 2) [body, head] phi in the model's frame; None: the camera-frame phi
     position: np.ndarray | None = None  # (N, 3) GT hip position mm, camera frame (NaN where unknown)
     position_known: np.ndarray | None = None  # (N,) the GT hip position exists
     K: np.ndarray | None = None  # (N, 3, 3) image intrinsics (NaN where unknown)
