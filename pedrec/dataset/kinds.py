@@ -72,6 +72,8 @@ def _open_h36m(path: Path, images: Path | None, options: Mapping[str, str]) -> S
     kwargs = {"subsample": _int(options, "subsample", 1, path), "subjects": subjects.split("+") if subjects else None}
     if images is not None:
         return H36M(path, images, cameras_file=options.get("cameras") or None, **kwargs)
+    if options.get("cameras"):
+        raise ValueError(f"dataset {path}: cameras= goes with an image folder (else cameras.pkl is found in the root)")
     return H36M.open(path, split=options.get("split") or "test", fps=_int(options, "fps", 10, path), **kwargs)
 
 

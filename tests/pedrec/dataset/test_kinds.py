@@ -27,6 +27,8 @@ def test_registry_names_every_kind_and_lists_them_for_an_unknown_one(tmp_path):
         check_options("tud", {"fps": "3"}, "where")
     with pytest.raises(ValueError, match=r"unknown option\(s\) \['split'\] for kind 'pedrec' \(allowed: none\)"):
         open_kind("pedrec", tmp_path, options={"split": "train"})
+    with pytest.raises(ValueError, match="cameras= goes with an image folder"):
+        open_kind("h36m", tmp_path, options={"cameras": "c.pkl"})
 
 
 def test_training_config_options_are_the_kinds_options():
