@@ -2,6 +2,7 @@
 
 An EpisodePlan is pure data (what happens); render_episode turns it into frames and person records of
 a shard. Scenarios (simgen.scenarios) only make plans, so every scenario shares one exact labeller.
+Photos (simgen.render.composite) and camera effects (simgen.render.effects) act on pixels only, after labelling.
 """
 
 from __future__ import annotations
@@ -21,8 +22,10 @@ from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import add_actor
 from simgen.labels.labeler import ActorInfo, LabelSettings, actor_info, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners
+from simgen.render.composite import composite_backdrop, composite_sky, world_heights
+from simgen.render.effects import CameraEffects, apply_effects
+from simgen.render.flow import FlowField
 from simgen.render.renderer import FrameRenderer, RenderSettings
-from simgen.render.sensor import SensorEffects, apply_sensor
 from simgen.scene.camera import CameraPose, xmat_to_quat
 from simgen.scene.world import EnvironmentParams, add_environment
 
@@ -48,9 +51,13 @@ class EpisodePlan:
     env: EnvironmentParams
     actors: list[ActorPlan]
     cameras: list[CameraPose]  # (T,) per rendered frame
-    sensor: list[SensorEffects]  # (T,) per rendered frame
+    sensor: list[CameraEffects]  # (T,) per rendered frame
     frame_indices: list[int] = field(default_factory=list)  # (T,) frame numbers within the scene
-    backgrounds: list[np.ndarray | None] = field(default_factory=list)  # (T,) optional RGB photo per frame
+    backgrounds: list[np.ndarray | None] = field(default_factory=list)  # (T,) frame-sized photo view per frame
+    background_mode: str = ""  # "backdrop" (people on the photo), "sky" (photo where nothing is drawn) or ""
+    background_names: list[str] = field(default_factory=list)  # (T,) frames/background: photo path in its set
+    camera_continuous: bool = False  # the camera moves smoothly between frames (its motion blurs the frame)
+    frame_dt: float = 0.0  # s per frame index (1 / fps); 0 = no motion blur
 
     @property
     def num_frames(self) -> int:
@@ -117,6 +124,8 @@ def render_episode(
     action_id = {name: i for i, name in enumerate(actions)}
     owners = geom_owners(model, infos)
     records = 0
+    flows = FlowField.for_plan(model, data, plan, pose_frame) if _needs_flow(plan) else None
+    catchers = _catcher_ids(model) if plan.background_mode == "backdrop" else None
     with FrameRenderer(model, render) as renderer:
         for t in range(plan.num_frames):
             pose_frame(model, data, plan, t)
@@ -142,8 +151,16 @@ def render_episode(
                 if rec is not None:
                     rec["action"] = action_id[a.actions[t]]
                     people.append(rec)
-            background = plan.backgrounds[t] if plan.backgrounds else None
-            image = apply_sensor(rgb, plan.sensor[t], background=background, background_mask=owner == -2)
+            image = rgb
+            if plan.background_mode == "backdrop":
+                heights = world_heights(depth, cam.K, cam.cam_to_world_mm())
+                image = composite_backdrop(
+                    rgb, plan.backgrounds[t], owner, catchers[np.clip(geom_map, -1, None) + 1], heights, plan.env.shadows
+                )
+            elif plan.background_mode == "sky":
+                image = composite_sky(rgb, plan.backgrounds[t], owner)
+            flow = flows.frame(t, geom_map, depth) if flows is not None and plan.sensor[t].exposure_time_s > 0 else None
+            image = apply_effects(image, plan.sensor[t], flow)
             extra = {}
             if store_depth:
                 extra["depth"] = encode_image(np.clip(depth * 1000.0, 0, 65535).astype(np.uint16), "png")
@@ -158,6 +175,7 @@ def render_episode(
                 cam_to_world=cam.cam_to_world_mm(),
                 scene_id=plan.scene_id,
                 frame_index=plan.frame_indices[t] if plan.frame_indices else t,
+                background=plan.background_names[t] if plan.background_names else "",
                 **extra,
             )
             for rec in people:
@@ -166,3 +184,19 @@ def render_episode(
             if on_frame is not None:
                 on_frame(len(people))
     return records
+
+
+def _needs_flow(plan: EpisodePlan) -> bool:
+    return plan.frame_dt > 0 and plan.num_frames > 1 and any(fx.exposure_time_s > 0 for fx in plan.sensor)
+
+
+def _catcher_ids(model: mujoco.MjModel) -> np.ndarray:
+    """Per geom id + 1 (0: no geom): its shadow-catcher number, or -1 for geoms that stay rendered."""
+    from simgen.scene.world import BACKDROP_GEOMS
+
+    out = np.full(model.ngeom + 1, -1, np.int64)
+    for g in range(model.ngeom):
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+        if name.startswith(BACKDROP_GEOMS):
+            out[g + 1] = g
+    return out

@@ -14,17 +14,25 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.dataset.imageio import read_image_file
 from simgen.episode import ActorPlan, EpisodePlan
 from simgen.humanoid.appearance import sample_appearance
 from simgen.humanoid.body import BodyParams, sample_body
 from simgen.mocap.clip import Clip
 from simgen.mocap.procedural import MOTIONS
-from simgen.render.sensor import fit_background, sample_sensor
+from simgen.render.composite import PANORAMA_FOCAL, horizon_row, place_photo, warp_photo
+from simgen.render.effects import sample_effects
 from simgen.scene.actors import add_head_motion, find_clips, load_clip, place, retarget_frames
 from simgen.scene.camera import CameraPose, look_at
 from simgen.scene.scenario import ScenarioConfig
-from simgen.scene.world import PARKED_CAR_OFFSET, EnvironmentParams, sample_environment, sample_props
+from simgen.scene.lighting import apply_lighting, sample_lighting
+from simgen.scene.photos import load_photo_set, read_photo
+from simgen.scene.world import (
+    PARKED_CAR_OFFSET,
+    EnvironmentParams,
+    sample_buildings,
+    sample_environment,
+    sample_props,
+)
 
 #: Action labels of all scenarios (the manifest's table; persons/action indexes it).
 ACTIONS: tuple[str, ...] = (
@@ -41,11 +49,19 @@ ACTIONS: tuple[str, ...] = (
     "mocap",
     "trip_fall",
 )
-IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png")
+#: Random streams of an episode beside the main one (bodies, motions, cameras, layout): the looks of a frame come
+#: from their own streams, so turning photos, light or effects on or off never changes anything else of a seed.
+STREAMS = {"photos": 1, "lighting": 2, "effects": 3, "scenery": 4}
 
 
 def episode_rng(seed: int, shard: int, episode: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence([int(seed), int(shard), int(episode)]))
+
+
+def stream_rng(seed: int, shard: int, episode: int, stream: str) -> np.random.Generator:
+    """The episode's random stream `stream` (a SeedSequence spawned from the episode's own)."""
+    ss = np.random.SeedSequence([int(seed), int(shard), int(episode)], spawn_key=(STREAMS[stream],))
+    return np.random.default_rng(ss)
 
 
 def plan_episode(cfg: ScenarioConfig, seed: int, shard: int, episode: int) -> EpisodePlan:
@@ -55,14 +71,19 @@ def plan_episode(cfg: ScenarioConfig, seed: int, shard: int, episode: int) -> Ep
     planner = PLANNERS[cfg.kind]
     plan = planner(cfg, rng, scene_id)
     T = plan.num_frames
-    s = cfg.sensor
-    plan.sensor = [
-        sample_sensor(rng, s.noise_std, s.blur_share, s.blur_sigma_px, s.exposure, cfg.render.jpeg_quality)
-        for _ in range(T)
-    ]
     if not plan.frame_indices:
         plan.frame_indices = [t * cfg.frame_stride for t in range(T)]
-    plan.backgrounds = _backgrounds(cfg, rng, T)
+    plan.frame_dt = 1.0 / cfg.fps
+    if cfg.environment.buildings:
+        length = max(cfg.environment.street_length_m, 60.0)
+        plan.env.buildings = sample_buildings(
+            stream_rng(seed, shard, episode, "scenery"), plan.env, cfg.environment.buildings, length
+        )
+    if cfg.lighting.enabled:
+        plan.env = apply_lighting(plan.env, sample_lighting(stream_rng(seed, shard, episode, "lighting"), cfg.lighting))
+    fx = stream_rng(seed, shard, episode, "effects")
+    plan.sensor = [sample_effects(fx, cfg.sensor, cfg.render.jpeg_quality) for _ in range(T)]
+    _photos(cfg, plan, stream_rng(seed, shard, episode, "photos"))
     return plan
 
 
@@ -162,21 +183,59 @@ def _camera(
     )
 
 
-def _backgrounds(cfg: ScenarioConfig, rng: np.random.Generator, T: int) -> list[np.ndarray | None]:
+def _pitch(cam: CameraPose) -> float:
+    forward = -np.asarray(cam.xmat)[:, 2]
+    return float(np.arcsin(np.clip(forward[2], -1.0, 1.0)))
+
+
+def _photos(cfg: ScenarioConfig, plan: EpisodePlan, rng: np.random.Generator) -> None:
+    """Choose the episode's photo and how it is used (environment.photo_modes), from the photo stream."""
     folder = cfg.environment.backgrounds_dir
     if not folder:
-        return []
-    path = Path(folder).expanduser()
-    if not path.is_dir():
-        raise FileNotFoundError(f"environment.backgrounds_dir: folder not found: {path}")
-    files = sorted(f for f in path.rglob("*") if f.suffix.lower() in IMAGE_SUFFIXES)
-    if not files:
-        raise FileNotFoundError(f"environment.backgrounds_dir: no .jpg/.png images in {path}")
+        return
+    photos = load_photo_set(str(folder))
     if rng.random() >= cfg.environment.background_share:
-        return []
-    photo = read_image_file(str(files[int(rng.integers(0, len(files)))]))
-    bg = fit_background(photo, cfg.render.width, cfg.render.height, rng)
-    return [bg] * T
+        return
+    modes = sorted(cfg.environment.photo_modes)
+    weights = np.array([cfg.environment.photo_modes[m] for m in modes], float)
+    mode = modes[int(rng.choice(len(modes), p=weights / weights.sum()))]
+    name = photos.backgrounds[int(rng.integers(0, len(photos.backgrounds)))]
+    T, W, H = plan.num_frames, cfg.render.width, cfg.render.height
+    if mode == "world":
+        for kind in ("road", "sidewalk", "ground"):
+            if photos.textures.get(kind):
+                files = photos.textures[kind]
+                plan.env.photo_textures[kind] = read_photo(photos, files[int(rng.integers(0, len(files)))])
+        if photos.textures.get("facade"):
+            files = photos.textures["facade"]
+            plan.env.photo_textures["facades"] = [read_photo(photos, files[int(i)])
+                                                  for i in rng.permutation(len(files))[:4]]
+        if photos.skies:
+            sky = photos.skies[int(rng.integers(0, len(photos.skies)))]
+            plan.env.sky_image = read_photo(photos, sky)
+            plan.background_names = [sky] * T
+            return
+        mode = "sky"  # a plain folder of photos: the photo fills the sky
+    photo = read_photo(photos, name)
+    plan.background_mode = mode
+    plan.background_names = [name] * T
+    if mode == "backdrop":
+        plan.env.backdrop = True
+        panorama = name.startswith("panorama/")
+        focal = PANORAMA_FOCAL * photo.shape[1] / 512.0 if panorama else None
+        views, cache = [], {}
+        x_jitter = float(rng.uniform(0, 1))
+        for cam in plan.cameras:
+            key = (round(cam.fovy, 6), round(_pitch(cam), 6))
+            if key not in cache:
+                place = place_photo(photo.shape[:2], photos.horizon(name), W, H, horizon_row(H, cam.fovy, _pitch(cam)),
+                                    np.random.default_rng(int(x_jitter * 2**31)), cam.K[1, 1], focal)
+                cache[key] = warp_photo(photo, place, W, H)
+            views.append(cache[key])
+        plan.backgrounds = views
+    else:
+        place = place_photo(photo.shape[:2], photos.horizon(name), W, H, H * 0.5, rng)
+        plan.backgrounds = [warp_photo(photo, place, W, H)] * T
 
 
 def _count(cfg: ScenarioConfig, rng: np.random.Generator) -> int:
@@ -381,7 +440,7 @@ def plan_c01(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> Ep
     lane = [(c.position[0], c.position[1], 2.5) for c in cams[::2]]
     length = max(cfg.environment.street_length_m, 2 * (abs(x0) + cfg.camera.distance_m[1] + speed * duration))
     env.props = sample_props(rng, env, props, length, clear + lane)
-    return EpisodePlan(scene_id, env, actors, cams, [])
+    return EpisodePlan(scene_id, env, actors, cams, [], camera_continuous=True)
 
 
 def _trip_and_fall(

@@ -19,7 +19,7 @@ J = NUM_JOINTS
 @dataclass(frozen=True)
 class FieldSpec:
     name: str  # HDF5 path inside the shard, e.g. "persons/bbox"
-    dtype: str  # numpy dtype name, or "bytes" for variable-length encoded uint8
+    dtype: str  # numpy dtype name, "bytes" for variable-length encoded uint8, or "str" for UTF-8 text
     shape: tuple[str | int, ...]  # leading symbol F or N, then fixed sizes
     unit: str
     frame: str
@@ -32,7 +32,7 @@ class FieldSpec:
 
     @property
     def np_dtype(self) -> np.dtype | None:
-        return None if self.dtype == "bytes" else np.dtype(self.dtype)
+        return None if self.dtype in ("bytes", "str") else np.dtype(self.dtype)
 
     def fixed_shape(self) -> tuple[int, ...]:
         """The per-row shape (everything after the F/N axis)."""
@@ -71,6 +71,15 @@ FIELDS: tuple[FieldSpec, ...] = (
         "-",
         "-",
         "optional: 16-bit PNG of per-pixel person track_id + 1 (0 = not a person)",
+        required=False,
+    ),
+    FieldSpec(
+        "frames/background",
+        "str",
+        ("F",),
+        "-",
+        "-",
+        "optional: the photo behind/under the people, path relative to its photo set (empty: none)",
         required=False,
     ),
     # --- persons ------------------------------------------------------------------------------
@@ -118,6 +127,6 @@ def markdown_table() -> str:
     rows = ["| field | dtype | shape | unit | frame | meaning |", "|---|---|---|---|---|---|"]
     for f in FIELDS:
         shape = "(" + ",".join(str(s) for s in f.shape) + ")"
-        dtype = "vlen uint8" if f.dtype == "bytes" else f.dtype
+        dtype = {"bytes": "vlen uint8", "str": "vlen utf-8"}.get(f.dtype, f.dtype)
         rows.append(f"| `{f.name}` | {dtype} | {shape} | {f.unit} | {f.frame} | {f.doc} |")
     return "\n".join(rows)

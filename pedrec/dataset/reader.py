@@ -114,6 +114,8 @@ class DatasetReader:
         spec = field_spec(name)
         if spec.dtype == "bytes":
             raise ValueError(f"{name} holds encoded images; use image()/frame_image() instead")
+        if spec.dtype == "str":
+            return np.array([b for i in range(len(self.shards)) for b in self.frame_texts(i, name)], dtype=object)
         parts = []
         frame_offset = 0
         for i, s in enumerate(self.shards):
@@ -156,7 +158,26 @@ class DatasetReader:
         for name in ("frames/width", "frames/height", "frames/K", "frames/cam_to_world", "frames/scene_id",
                      "frames/frame_index"):
             out[name] = self._frame_field(shard, name)[frame]
+        out["frames/background"] = self.frame_texts(shard, "frames/background")[frame]
         return out
+
+    def frame_texts(self, shard: int, name: str) -> list[str]:
+        """A text field of every frame of a shard; empty strings where the shard predates the field."""
+        key = (shard, name)
+        if key not in self._frame_cache:
+            f = self._file(shard)
+            n = self.shards[shard].frames
+            if name in f:
+                self._frame_cache[key] = [v.decode("utf-8") if isinstance(v, bytes) else str(v) for v in f[name][()]]
+            else:
+                self._frame_cache[key] = [""] * n
+        return self._frame_cache[key]
+
+    def background(self, index: int) -> str:
+        """`frames/background` of the frame of record `index`: its photo, relative to its photo set ('' = none)."""
+        shard, local = self.locate(index)
+        frame = int(self._shard_labels(shard)["persons/frame"][local])
+        return self.frame_texts(shard, "frames/background")[frame]
 
     def frame_image(self, shard: int, frame: int) -> np.ndarray:
         data = self._file(shard)["frames/image"][frame]
@@ -199,7 +220,7 @@ class DatasetReader:
             action=self.action_name(int(r["persons/action"])),
             key=f"{self.shards[shard].name}:{local}",
             meta={"bbox_full": r["persons/bbox_full"], "track_id": int(r["persons/track_id"]),
-                  "body_id": int(r["persons/body_id"])},
+                  "body_id": int(r["persons/body_id"]), "background": r["frames/background"]},
         )
 
     def __getitem__(self, index: int) -> Sample:

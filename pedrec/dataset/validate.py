@@ -63,6 +63,7 @@ def validate_dataset(root: str | os.PathLike, check_checksums: bool = True) -> V
     directory itself) at the first violation, returns a summary when valid."""
     root = Path(root)
     manifest = load_manifest(root)
+    photo_root = _photo_root(manifest)
     frames_total = records_total = 0
     for entry in manifest["shards"]:
         name = entry["name"]
@@ -85,9 +86,10 @@ def validate_dataset(root: str | os.PathLike, check_checksums: bool = True) -> V
                 f"{entry['records']}"
             )
         for spec in FIELDS:
-            if spec.name in data and spec.dtype != "bytes":
+            if spec.name in data and spec.dtype not in ("bytes", "str"):
                 _check_array(name, spec, data[spec.name], frames if spec.group == "frames" else records)
         _check_frames(name, data)
+        _check_backgrounds(name, data, photo_root)
         _check_persons(name, data, len(manifest.get("actions", [])))
         frames_total += frames
         records_total += records
@@ -105,6 +107,9 @@ def _load_shard(name: str, f: h5py.File) -> dict[str, np.ndarray]:
             if spec.dtype == "bytes":
                 ds = f[spec.name]
                 data[spec.name] = np.array([len(ds[i]) for i in range(ds.shape[0])], dtype=np.int64)
+            elif spec.dtype == "str":
+                raw = f[spec.name][()]
+                data[spec.name] = np.array([v.decode("utf-8") if isinstance(v, bytes) else v for v in raw], dtype=object)
             else:
                 data[spec.name] = f[spec.name][()]
         except OSError as exc:
@@ -132,6 +137,32 @@ def _check_frames(name: str, d: dict[str, np.ndarray]) -> None:
     bad = (err > 1e-5) | (bottom > 1e-9)
     if np.any(bad):
         raise ValidationError(name, "frames/cam_to_world", "not a rigid transform", frame=_first(bad))
+
+
+def _photo_root(manifest: dict) -> Path | None:
+    """The photo folder named by the dataset's config (environment.backgrounds_dir), where it exists here."""
+    folder = (manifest.get("config") or {}).get("environment", {}).get("backgrounds_dir")
+    if not folder:
+        return None
+    p = Path(folder).expanduser()
+    if not p.is_absolute() and not p.is_dir():  # relative names are looked up in scenes/ (simgen.scene.photos)
+        p = Path(__file__).resolve().parents[2] / "scenes" / p
+    return p if p.is_dir() else None
+
+
+def _check_backgrounds(name: str, d: dict[str, np.ndarray], photo_root: Path | None) -> None:
+    """frames/background: one string per frame; where the photo set is here, each name is a file of it."""
+    if "frames/background" not in d:
+        return
+    names = d["frames/background"]
+    frames = len(d["frames/width"])
+    if len(names) != frames:
+        raise ValidationError(name, "frames/background", f"{len(names)} entries for {frames} frames")
+    if photo_root is None:
+        return
+    for i, rel in enumerate(names):
+        if rel and (Path(rel).is_absolute() or ".." in Path(rel).parts or not (photo_root / rel).is_file()):
+            raise ValidationError(name, "frames/background", f"{rel!r} is not a file of {photo_root}", frame=i)
 
 
 def _check_persons(name: str, d: dict[str, np.ndarray], num_actions: int) -> None:

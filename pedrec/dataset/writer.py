@@ -47,7 +47,11 @@ def sha256_file(path: str | os.PathLike, chunk: int = 1 << 20) -> str:
     return h.hexdigest()
 
 
-def _check(spec: FieldSpec, value: Any, what: str) -> np.ndarray | bytes:
+def _check(spec: FieldSpec, value: Any, what: str) -> np.ndarray | bytes | str:
+    if spec.dtype == "str":
+        if not isinstance(value, str):
+            raise ValueError(f"{what}: field {spec.name} must be a string, got {type(value).__name__}")
+        return value
     if spec.dtype == "bytes":
         if isinstance(value, np.ndarray):
             value = value.tobytes()
@@ -144,6 +148,9 @@ class ShardWriter:
 
     def _write_dataset(self, f: h5py.File, spec: FieldSpec, rows: list) -> None:
         # track_times=False keeps shards byte-identical across runs (determinism, checksums).
+        if spec.dtype == "str":
+            f.create_dataset(spec.name, data=np.array(rows, dtype=object), dtype=h5py.string_dtype(), track_times=False)
+            return
         if spec.dtype == "bytes":
             ds = f.create_dataset(spec.name, (len(rows),), dtype=h5py.vlen_dtype(np.uint8), track_times=False)
             for i, b in enumerate(rows):

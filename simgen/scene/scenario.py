@@ -89,24 +89,87 @@ class ActorsConfig:
 @dataclass
 class EnvironmentConfig:
     layout: Literal["street", "plaza"] = "plaza"
-    props: dict[str, int] = field(default_factory=dict)  # count per kind: car, pole, bin, tree, hydrant
+    # count per kind: car, pole, bin, tree, hydrant, bench, bollard, sign, planter
+    props: dict[str, int] = field(default_factory=dict)
     street_length_m: float = field(default=60.0, metadata={"min": 5.0, "max": 500.0})
     shadows: bool = True
-    backgrounds_dir: str | None = None  # optional folder of photos composited into the sky/background
-    background_share: float = field(default=0.7, metadata={"min": 0.0, "max": 1.0})
+    # Photographs (simgen.scene.photos): a folder of images (absolute, or relative to the working directory or to
+    # scenes/, e.g. assets/photos, the shipped set; or any folder of yours such as COCO unlabeled2017).
+    backgrounds_dir: str | None = None
+    background_share: float = field(default=0.7, metadata={"min": 0.0, "max": 1.0})  # episodes that use a photo
+    # how an episode uses its photo, by weight: backdrop = people composited onto the photo (shadows, occluders);
+    # world = photo textures on ground, road, sidewalks and facades and a photographic sky (the shipped set's
+    # textures/ and sky/; a folder without them puts the photo in the sky)
+    photo_modes: dict[str, float] = field(default_factory=lambda: {"backdrop": 0.6, "world": 0.4})
+    buildings: int = field(default=0, metadata={"min": 0, "max": 64})  # building blocks (facades) around the scene
+
+    def validate(self) -> None:
+        unknown = set(self.photo_modes) - {"backdrop", "world"}
+        if unknown:
+            raise ValueError(f"photo_modes: unknown mode(s) {sorted(unknown)}, expected backdrop, world")
+        if any(w < 0 for w in self.photo_modes.values()) or not sum(self.photo_modes.values()) > 0:
+            raise ValueError("photo_modes: weights must be >= 0 with a positive sum")
+
+
+@dataclass
+class LightingConfig:
+    """Per-episode light (simgen.scene.lighting); `enabled: false` keeps the old fixed-range light."""
+
+    enabled: bool = True
+    sun_elevation_deg: Range = (25.0, 75.0)  # time of day: a low sun is warmer and weaker
+    sun_azimuth_deg: Range = (0.0, 360.0)
+    sun_intensity: Range = (0.55, 1.0)
+    sun_warmth: Range = (-0.05, 0.12)  # colour: + warmer (yellow-red), - cooler
+    ambient: Range = (0.25, 0.5)
+    sky_intensity: Range = (0.15, 0.35)  # fill light from the sky
+    shadow_softness: Range = (0.0, 1.0)  # 0 hard, 1 soft penumbra
+    overcast_share: float = field(default=0.3, metadata={"min": 0.0, "max": 1.0})
+    headlight: bool = False
+    headlight_intensity: float = field(default=0.3, metadata={"min": 0.0, "max": 1.0})
+
+    def validate(self) -> None:
+        _check_range("sun_elevation_deg", self.sun_elevation_deg, 1.0, 90.0)
+        _check_range("sun_azimuth_deg", self.sun_azimuth_deg, -360.0, 720.0)
+        _check_range("sun_intensity", self.sun_intensity, 0.0, 2.0)
+        _check_range("sun_warmth", self.sun_warmth, -0.5, 0.5)
+        _check_range("ambient", self.ambient, 0.0, 1.0)
+        _check_range("sky_intensity", self.sky_intensity, 0.0, 1.0)
+        _check_range("shadow_softness", self.shadow_softness, 0.0, 1.0)
 
 
 @dataclass
 class SensorConfig:
-    noise_std: Range = (0.0, 5.0)  # Gaussian sensor noise, 8-bit units, per frame
-    blur_share: float = field(default=0.3, metadata={"min": 0.0, "max": 1.0})
-    blur_sigma_px: Range = (0.3, 1.2)
-    exposure: Range = (0.85, 1.15)
+    """Camera effects per frame (simgen.render.effects); each is off when its range is zero or its share 0."""
+
+    noise_std: Range = (0.0, 5.0)  # read noise: Gaussian, 8-bit units
+    shot_noise: Range = (0.0, 0.0)  # photon noise: std = shot_noise * sqrt(255 * value), 8-bit units
+    blur_share: float = field(default=0.3, metadata={"min": 0.0, "max": 1.0})  # frames with defocus
+    blur_sigma_px: Range = (0.3, 1.2)  # defocus
+    exposure_time_s: Range = (0.0, 0.0)  # motion blur from the actual image motion over the shutter time
+    exposure: Range = (0.85, 1.15)  # gain
+    white_balance: Range = (0.0, 0.0)  # red/blue gain shift
+    vignetting: Range = (0.0, 0.0)  # corner darkening, 0..1
+    gamma: Range = (1.0, 1.0)
+    tone: Range = (0.0, 0.0)  # S-curve strength
+    chromatic_aberration_px: Range = (0.0, 0.0)  # at the image corner
+    downscale_share: float = field(default=0.0, metadata={"min": 0.0, "max": 1.0})
+    downscale: Range = (0.5, 1.0)  # factor before upscaling back
+    recompress_share: float = field(default=0.0, metadata={"min": 0.0, "max": 1.0})  # an extra JPEG pass
+    recompress_quality: IntRange = (40, 90)
 
     def validate(self) -> None:
         _check_range("noise_std", self.noise_std, 0.0, 50.0)
+        _check_range("shot_noise", self.shot_noise, 0.0, 2.0)
         _check_range("blur_sigma_px", self.blur_sigma_px, 0.0, 10.0)
+        _check_range("exposure_time_s", self.exposure_time_s, 0.0, 0.5)
         _check_range("exposure", self.exposure, 0.1, 5.0)
+        _check_range("white_balance", self.white_balance, -0.5, 0.5)
+        _check_range("vignetting", self.vignetting, 0.0, 1.0)
+        _check_range("gamma", self.gamma, 0.2, 5.0)
+        _check_range("tone", self.tone, 0.0, 1.0)
+        _check_range("chromatic_aberration_px", self.chromatic_aberration_px, 0.0, 10.0)
+        _check_range("downscale", self.downscale, 0.1, 1.0)
+        _check_range("recompress_quality", self.recompress_quality, 5, 100)
 
 
 @dataclass
@@ -130,6 +193,7 @@ class ScenarioConfig:
     actors: ActorsConfig = field(default_factory=ActorsConfig)
     environment: EnvironmentConfig = field(default_factory=EnvironmentConfig)
     sensor: SensorConfig = field(default_factory=SensorConfig)
+    lighting: LightingConfig = field(default_factory=LightingConfig)
     labels: LabelConfig = field(default_factory=LabelConfig)
 
 

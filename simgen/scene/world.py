@@ -1,8 +1,11 @@
-"""The static world of a scene: ground, road and sidewalks, sky, sun and props (cars, poles, bins, trees).
+"""The static world of a scene: ground, road and sidewalks, building facades, sky, sun and props (cars, poles,
+bins, trees, hydrants, benches, bollards, signs, planters).
 
 Everything is randomised per episode from a numpy Generator (sample_environment) and added to an
 mujoco.MjSpec (add_environment). World frame: z up, metres; the street runs along x, centred on y = 0.
-Textures are generated in numpy (asphalt grain, paving tiles, grass), so there are no asset files.
+Textures are generated in numpy (asphalt grain, paving tiles, grass) unless the episode gives photo textures
+(`photo_textures`, `sky_image`: the photo-textured world, simgen.scene.photos) or is a backdrop episode
+(`backdrop`: ground and facades are flat grey shadow catchers that the compositor replaces by a photograph).
 """
 
 from __future__ import annotations
@@ -15,7 +18,15 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 LAYOUTS = ("street", "plaza")
-PROP_KINDS = ("car", "pole", "bin", "tree", "hydrant")
+PROP_KINDS = ("car", "pole", "bin", "tree", "hydrant", "bench", "bollard", "sign", "planter")
+#: Car body colours in roughly their share of real traffic (white, black, grey, silver lead), HSV-free RGB.
+CAR_COLOURS = (
+    ((0.92, 0.92, 0.9), 0.24), ((0.05, 0.05, 0.06), 0.2), ((0.35, 0.36, 0.38), 0.16), ((0.66, 0.67, 0.68), 0.13),
+    ((0.08, 0.14, 0.35), 0.09), ((0.55, 0.06, 0.06), 0.08), ((0.25, 0.17, 0.1), 0.03), ((0.12, 0.3, 0.16), 0.03),
+    ((0.85, 0.6, 0.1), 0.02), ((0.4, 0.55, 0.75), 0.02),
+)
+#: Car classes: length, width, body height (m) and their shares.
+CAR_CLASSES = (((3.9, 1.7, 0.62), 0.3), ((4.6, 1.8, 0.66), 0.4), ((4.8, 1.9, 0.85), 0.22), ((5.3, 2.0, 1.25), 0.08))
 SIDEWALK_HEIGHT = 0.12
 SHADOW_CLIP = 0.75  # the sun's shadow map covers +-SHADOW_CLIP * stat.extent metres
 PARKED_CAR_OFFSET = 1.1  # parked cars' centre line, metres inside the kerb
@@ -29,6 +40,18 @@ class Prop:
     yaw_deg: float = 0.0
     scale: float = 1.0
     rgb: tuple[float, float, float] = (0.5, 0.5, 0.5)
+    size: tuple[float, float, float] = (0.0, 0.0, 0.0)  # cars: length, width, body height (0 = default)
+
+
+@dataclass(frozen=True)
+class Building:
+    x: float
+    y: float
+    length: float  # along the facade
+    depth: float
+    height: float
+    yaw_deg: float = 0.0
+    rgb: tuple[float, float, float] = (0.6, 0.58, 0.55)
 
 
 @dataclass
@@ -47,6 +70,13 @@ class EnvironmentParams:
     shadows: bool = True
     texture_seed: int = 0
     props: list[Prop] = field(default_factory=list)
+    buildings: list[Building] = field(default_factory=list)
+    sky_fill_rgb: tuple[float, float, float] | None = None  # light from the sky (None: a share of sky_bottom)
+    shadow_softness: float = 0.0  # sun bulb radius, m
+    headlight: float = 0.0
+    backdrop: bool = False  # flat grey ground and facades (shadow catchers for the backdrop compositor)
+    photo_textures: dict = field(default_factory=dict, compare=False)  # kind -> RGB uint8 (road, sidewalk, ...)
+    sky_image: object = field(default=None, compare=False)  # (6W, W, 3) uint8 skybox strip or None
 
     def ground_height(self, x: float, y: float) -> float:
         """Height (m) of the walkable surface at (x, y): sidewalks are raised by the kerb."""
@@ -107,6 +137,28 @@ def sample_environment(
     return env
 
 
+def sample_buildings(rng: np.random.Generator, env: EnvironmentParams, count: int, length: float) -> list[Building]:
+    """`count` building blocks: along both sides of the street behind the sidewalks, or on a ring around a plaza
+    (far enough that they stand behind every person the cameras see)."""
+    out = []
+    for k in range(int(count)):
+        h = float(rng.uniform(6.0, 22.0))
+        rgb = _rgb(rng.uniform(0.03, 0.12), rng.uniform(0.05, 0.35), rng.uniform(0.45, 0.85))
+        if env.layout == "street":
+            side = 1.0 if k % 2 else -1.0
+            seg = max(length, 20.0) / max(1, (count + 1) // 2)
+            x = -max(length, 20.0) / 2 + seg * (k // 2 + 0.5) + float(rng.uniform(-0.15, 0.15)) * seg
+            depth = float(rng.uniform(6.0, 12.0))
+            y = side * (env.road_width / 2 + env.sidewalk_width + float(rng.uniform(0.3, 2.0)) + depth / 2)
+            out.append(Building(x, y, seg * float(rng.uniform(0.8, 1.0)), depth, h, 0.0, rgb))
+        else:
+            a = 2 * np.pi * (k + float(rng.uniform(-0.3, 0.3))) / max(1, count)
+            r = float(rng.uniform(42.0, 60.0))
+            out.append(Building(float(r * np.cos(a)), float(r * np.sin(a)), float(rng.uniform(14.0, 30.0)),
+                                float(rng.uniform(8.0, 14.0)), h, float(np.degrees(a) + 90.0), rgb))
+    return out
+
+
 def sample_props(
     rng: np.random.Generator,
     env: EnvironmentParams,
@@ -133,20 +185,25 @@ def sample_props(
                     y, yaw = side * (half_road - PARKED_CAR_OFFSET), float(rng.choice([0.0, 180.0]) + rng.normal(0, 3))
                 else:  # on the sidewalk near the kerb
                     y, yaw = side * (half_road + rng.uniform(0.4, 1.0)), float(rng.uniform(0, 360))
-                radius = 2.6 if kind == "car" else 0.6
+                radius = 2.6 if kind == "car" else 1.1 if kind == "bench" else 0.6
                 if all((x - cx) ** 2 + (y - cy) ** 2 > (radius + cr) ** 2 for cx, cy, cr in keep_clear) and all(
                     (x - p.x) ** 2 + (y - p.y) ** 2 > (radius + 0.8) ** 2 for p in props
                 ):
                     break
             else:
                 continue  # no free spot: leave this prop out
+            size = (0.0, 0.0, 0.0)
             if kind == "car":
-                rgb = _rgb(rng.uniform(0, 1), rng.uniform(0, 0.9), rng.uniform(0.15, 0.95))
+                colours, shares = zip(*CAR_COLOURS, strict=True)
+                base = np.array(colours[int(rng.choice(len(colours), p=np.array(shares) / sum(shares)))])
+                rgb = tuple(float(c) for c in np.clip(base * rng.uniform(0.9, 1.08), 0, 1))
+                classes, cshares = zip(*CAR_CLASSES, strict=True)
+                size = classes[int(rng.choice(len(classes), p=np.array(cshares) / sum(cshares)))]
             elif kind == "tree":
                 rgb = _rgb(rng.uniform(0.22, 0.38), rng.uniform(0.4, 0.8), rng.uniform(0.25, 0.55))
             else:
                 rgb = _rgb(rng.uniform(0, 1), rng.uniform(0, 0.6), rng.uniform(0.2, 0.8))
-            props.append(Prop(kind, x, y, yaw, float(rng.uniform(0.85, 1.15)), rgb))
+            props.append(Prop(kind, x, y, yaw, float(rng.uniform(0.85, 1.15)), rgb, size))
     return props
 
 
@@ -217,15 +274,50 @@ def _geom(parent, gtype, size, pos, rgba=None, material=None, quat=None, name=No
 # --- building ---------------------------------------------------------------------------------
 
 
+GREY = (0.5, 0.5, 0.5)  # backdrop shadow catchers: flat, untextured, not specular
+BACKDROP_GEOMS = ("ground", "road", "sidewalk-1", "sidewalk+1", "centreline", "building")  # name prefixes
+
+
+def _photo_texture(spec, name: str, img: np.ndarray, repeat: tuple[float, float]) -> str:
+    import cv2
+
+    img = cv2.resize(np.ascontiguousarray(img), (256, 256), interpolation=cv2.INTER_AREA)
+    return _add_texture(spec, name, img, repeat)
+
+
+def _grey(spec: mujoco.MjSpec) -> str:
+    mat = spec.add_material()
+    mat.name = "mat_catcher"
+    mat.rgba = [*GREY, 1.0]
+    mat.specular = 0.0
+    mat.shininess = 0.0
+    mat.reflectance = 0.0
+    return mat.name
+
+
+def _surface(spec, env: EnvironmentParams, rng, kind: str, procedural, repeat) -> str:
+    """The material of a walkable surface: grey catcher (backdrop), a photo texture, or a procedural texture."""
+    if env.backdrop:
+        return "mat_catcher"
+    if kind in env.photo_textures:
+        metres = {"ground": 6.0, "road": 5.0, "sidewalk": 3.0}[kind]  # one texture tile covers this many metres
+        return _photo_texture(spec, kind, env.photo_textures[kind], (repeat[0] / metres, repeat[1] / metres))
+    return _add_texture(spec, kind, procedural(), repeat)
+
+
 def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float = 80.0) -> None:
-    """Add ground, road, sidewalks, sky, lights and props to `spec` (all static, in the worldbody)."""
+    """Add ground, road, sidewalks, buildings, sky, lights and props to `spec` (all static, in the worldbody)."""
     rng = np.random.default_rng(env.texture_seed)
     wb = spec.worldbody
     T = mujoco.mjtGeom
-    ground = _add_texture(spec, "ground", _noise_texture(rng, env.ground_rgb, 128, 14.0, 10.0), (extent / 2,) * 2)
+    if env.backdrop:
+        _grey(spec)
+    ground = _surface(spec, env, rng, "ground", lambda: _noise_texture(rng, env.ground_rgb, 128, 14.0, 10.0),
+                      (extent / 2,) * 2)
     _geom(wb, T.mjGEOM_PLANE, (extent, extent, 0.1), (0, 0, 0), material=ground, name="ground", castshadow=False)
     if env.layout == "street":
-        road = _add_texture(spec, "road", _noise_texture(rng, env.road_rgb, 128, 9.0, 5.0), (extent / 3, 3))
+        road = _surface(spec, env, rng, "road", lambda: _noise_texture(rng, env.road_rgb, 128, 9.0, 5.0),
+                        (extent / 3, 3))
         _geom(
             wb,
             T.mjGEOM_BOX,
@@ -235,7 +327,8 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
             name="road",
             castshadow=False,
         )
-        walk = _add_texture(spec, "sidewalk", _tile_texture(rng, env.sidewalk_rgb, 128, 4), (extent / 1.5, 2))
+        walk = _surface(spec, env, rng, "sidewalk", lambda: _tile_texture(rng, env.sidewalk_rgb, 128, 4),
+                        (extent / 1.5, 2))
         for side in (-1, 1):
             y = side * (env.road_width / 2 + env.sidewalk_width / 2)
             _geom(
@@ -247,15 +340,37 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
                 name=f"sidewalk{side:+d}",
                 castshadow=False,
             )
+        line = dict(material="mat_catcher") if env.backdrop else dict(rgba=(0.92, 0.92, 0.88, 1))
         for k in range(int(extent / 3)):  # dashed centre line
             x = -extent + 6 * k
-            _geom(wb, T.mjGEOM_BOX, (1.5, 0.07, 0.001), (x, 0, 0.005), rgba=(0.92, 0.92, 0.88, 1), castshadow=False)
+            _geom(wb, T.mjGEOM_BOX, (1.5, 0.07, 0.001), (x, 0, 0.005), castshadow=False, name=f"centreline{k}",
+                  **line)
+    facades = env.photo_textures.get("facades", [])
+    for i, b in enumerate(env.buildings):
+        if env.backdrop:
+            mat = dict(material="mat_catcher")
+        elif facades:
+            img = facades[i % len(facades)]
+            mat = dict(material=_photo_texture(spec, f"facade{i}", img, (1.0, 1.0)))
+        else:
+            mat = dict(rgba=(*b.rgb, 1.0))
+        body = wb.add_body()
+        body.name = f"building{i}"
+        body.pos = [b.x, b.y, 0.0]
+        body.quat = _quat_z(b.yaw_deg)
+        _geom(body, T.mjGEOM_BOX, (b.length / 2, b.depth / 2, b.height / 2), (0, 0, b.height / 2),
+              name=f"building{i}", castshadow=False, **mat)
     sky = spec.add_texture()
     sky.name = "sky"
     sky.type = mujoco.mjtTexture.mjTEXTURE_SKYBOX
-    sky.builtin = mujoco.mjtBuiltin.mjBUILTIN_GRADIENT
-    sky.rgb1, sky.rgb2 = list(env.sky_top), list(env.sky_bottom)
-    sky.width, sky.height = 256, 1536
+    if env.sky_image is not None and not env.backdrop:
+        strip = np.ascontiguousarray(env.sky_image)
+        sky.width, sky.height, sky.nchannel = strip.shape[1], strip.shape[0], 3
+        sky.data = strip.tobytes()
+    else:
+        sky.builtin = mujoco.mjtBuiltin.mjBUILTIN_GRADIENT
+        sky.rgb1, sky.rgb2 = list(env.sky_top), list(env.sky_bottom)
+        sky.width, sky.height = 256, 1536
     sun = wb.add_light()
     sun.name = "sun"
     sun.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
@@ -265,6 +380,7 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
     sun.specular = [0.1, 0.1, 0.1]
     sun.ambient = list(env.ambient_rgb)
     sun.castshadow = bool(env.shadows)
+    sun.bulbradius = float(env.shadow_softness)
     # Skylight: a soft fill from above and from the far side, so people facing away from the sun are not
     # black silhouettes (MuJoCo has no global illumination).
     for k, direction in enumerate(([0.0, 0.0, -1.0], [-env.sun_dir[0], -env.sun_dir[1], -0.5])):
@@ -273,10 +389,15 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
         fill.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
         fill.dir = direction
         fill.pos = [0, 0, 30]
-        fill.diffuse = [0.25 * c for c in env.sky_bottom] if k == 0 else [0.18, 0.18, 0.18]
+        if k == 0:
+            fill.diffuse = list(env.sky_fill_rgb) if env.sky_fill_rgb is not None else [0.25 * c for c in env.sky_bottom]
+        else:
+            fill.diffuse = [0.18, 0.18, 0.18]
         fill.specular = [0, 0, 0]
         fill.castshadow = False
-    spec.visual.headlight.active = 0
+    spec.visual.headlight.active = int(env.headlight > 0)
+    spec.visual.headlight.diffuse = [env.headlight] * 3
+    spec.visual.headlight.ambient = [0.0] * 3
     # Clip planes are multiples of stat.extent: pin it so near = 0.1 m and far = 400 m in every scene.
     spec.stat.extent = 20.0
     spec.visual.map.znear = 0.005
@@ -297,10 +418,19 @@ def _add_prop(wb, p: Prop, index: int, base_z: float = 0.0) -> None:
     dark = (0.08, 0.08, 0.08, 1.0)
     first = len(body.geoms) if hasattr(body, "geoms") else 0
     if p.kind == "car":
-        length, width = 4.3 * s, 1.8
-        _geom(body, T.mjGEOM_BOX, (length / 2, width / 2, 0.35), (0, 0, 0.65), rgba=rgba)
-        _geom(body, T.mjGEOM_BOX, (length * 0.27, width / 2 - 0.07, 0.3), (-0.2 * s, 0, 1.28), rgba=rgba)
-        _geom(body, T.mjGEOM_BOX, (length * 0.28, width / 2 - 0.05, 0.2), (-0.2 * s, 0, 1.3), rgba=(0.15, 0.2, 0.25, 1))
+        length, width, bh = p.size if p.size[0] > 0 else (4.3 * s, 1.8, 0.7)
+        top = 0.3 + bh  # body from 0.3 m (wheels) up
+        _geom(body, T.mjGEOM_BOX, (length / 2, width / 2, bh / 2), (0, 0, 0.3 + bh / 2), rgba=rgba)
+        cabin = 0.28 if bh < 1.0 else 0.06  # vans have a short cabin on a tall body
+        _geom(body, T.mjGEOM_BOX, (length * 0.27, width / 2 - 0.07, cabin), (-0.1 * length, 0, top + cabin),
+              rgba=rgba)
+        _geom(body, T.mjGEOM_BOX, (length * 0.28, width / 2 - 0.05, cabin * 0.66), (-0.1 * length, 0, top + cabin),
+              rgba=(0.1, 0.13, 0.16, 1))
+        for wx in (-1, 1):  # lights
+            _geom(body, T.mjGEOM_BOX, (0.02, 0.18, 0.06), (wx * length / 2, width / 2 - 0.25, 0.3 + bh * 0.7),
+                  rgba=(0.95, 0.95, 0.85, 1) if wx > 0 else (0.7, 0.05, 0.05, 1))
+            _geom(body, T.mjGEOM_BOX, (0.02, 0.18, 0.06), (wx * length / 2, -(width / 2 - 0.25), 0.3 + bh * 0.7),
+                  rgba=(0.95, 0.95, 0.85, 1) if wx > 0 else (0.7, 0.05, 0.05, 1))
         for wx in (-1, 1):
             for wy in (-1, 1):
                 _geom(
@@ -324,6 +454,21 @@ def _add_prop(wb, p: Prop, index: int, base_z: float = 0.0) -> None:
     elif p.kind == "hydrant":
         _geom(body, T.mjGEOM_CYLINDER, (0.12, 0.35), (0, 0, 0.35), rgba=(0.75, 0.1, 0.08, 1))
         _geom(body, T.mjGEOM_SPHERE, (0.13,), (0, 0, 0.72), rgba=(0.75, 0.1, 0.08, 1))
+    elif p.kind == "bench":
+        wood = (0.45, 0.3, 0.18, 1.0)
+        _geom(body, T.mjGEOM_BOX, (0.8 * s, 0.22, 0.03), (0, 0, 0.45), rgba=wood)
+        _geom(body, T.mjGEOM_BOX, (0.8 * s, 0.03, 0.18), (0, -0.22, 0.72), rgba=wood)
+        for lx in (-0.7, 0.7):
+            _geom(body, T.mjGEOM_BOX, (0.03, 0.22, 0.22), (lx * s, 0, 0.22), rgba=(0.2, 0.2, 0.22, 1))
+    elif p.kind == "bollard":
+        _geom(body, T.mjGEOM_CYLINDER, (0.08, 0.45 * s), (0, 0, 0.45 * s), rgba=rgba)
+    elif p.kind == "sign":
+        _geom(body, T.mjGEOM_CYLINDER, (0.035, 1.2), (0, 0, 1.2), rgba=(0.6, 0.6, 0.62, 1))
+        _geom(body, T.mjGEOM_CYLINDER, (0.32, 0.01), (0, 0, 2.25), rgba=rgba, quat=[0.7071068, 0.7071068, 0, 0])
+    elif p.kind == "planter":
+        _geom(body, T.mjGEOM_BOX, (0.5 * s, 0.5 * s, 0.3), (0, 0, 0.3), rgba=(0.55, 0.53, 0.5, 1))
+        _geom(body, T.mjGEOM_ELLIPSOID, (0.45 * s, 0.45 * s, 0.35 * s), (0, 0, 0.75),
+              rgba=(0.15, 0.35 + 0.1 * s, 0.12, 1))
     else:
         raise ValueError(f"unknown prop kind {p.kind!r}")
     if p.kind in ("car", "tree"):

@@ -15,7 +15,7 @@ from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, actor_qpos_slice
 from simgen.labels.labeler import LabelSettings, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners, ray_visibility
 from simgen.render.renderer import FrameRenderer, RenderSettings
-from simgen.render.sensor import SensorEffects
+from simgen.render.effects import CameraEffects
 from simgen.scene.camera import CameraPose, look_at, xmat_to_quat
 from simgen.scene.world import EnvironmentParams, Prop
 
@@ -36,7 +36,7 @@ def _plan(env, n_actors, frames, placer, cam_fn):
         )
         for k in range(n_actors)
     ]
-    plan = EpisodePlan(0, env, actors, [cam_fn(t) for t in range(frames)], [SensorEffects()] * frames)
+    plan = EpisodePlan(0, env, actors, [cam_fn(t) for t in range(frames)], [CameraEffects()] * frames)
     model = build_scene(plan)
     for k, a in enumerate(actors):
         q0 = model.qpos0[actor_qpos_slice(model, a.prefix)].copy()
