@@ -26,4 +26,28 @@ actors:
   look_around_share: 0.3
 environment:
   layout: plaza
-  props: {}
+  props: {bench: 1, bollard: 2, sign: 1}
+  backgrounds_dir: assets/photos   # the shipped photo set (scenes/assets/photos); any folder of images works
+  background_share: 1.0
+  photo_modes: {backdrop: 0.6, world: 0.4}
+  buildings: 10
+sensor:                            # camera effects (simgen/render/effects.py); a zero range turns one off
+  noise_std: [0.0, 4.0]
+  shot_noise: [0.0, 0.6]
+  blur_share: 0.3
+  blur_sigma_px: [0.3, 1.2]
+  exposure_time_s: [0.002, 0.02]
+  exposure: [0.85, 1.15]
+  white_balance: [-0.06, 0.06]
+  vignetting: [0.0, 0.35]
+  gamma: [0.9, 1.1]
+  tone: [0.0, 0.3]
+  chromatic_aberration_px: [0.0, 0.8]
+  downscale_share: 0.3
+  downscale: [0.5, 0.9]
+  recompress_share: 0.3
+  recompress_quality: [40, 90]
+lighting:                          # per-episode sun and sky (simgen/scene/lighting.py)
+  sun_elevation_deg: [25, 75]
+  overcast_share: 0.3
+  shadow_softness: [0.0, 1.0]

@@ -111,6 +111,10 @@ def run_render(
     from simgen.render.backend import configure_backend
 
     out = Path(out_dir)
+    if cfg.environment.backgrounds_dir:  # a missing or empty photo folder is refused before anything is written
+        from simgen.scene.photos import load_photo_set
+
+        load_photo_set(str(cfg.environment.backgrounds_dir))
     prepare_output(out, cfg, seed)
     gl = configure_backend(require_gpu=cfg.render.require_gpu) if cfg.render.backend == "auto" else None
     if gl is None:
