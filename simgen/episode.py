@@ -154,12 +154,12 @@ def render_episode(
             image = rgb
             if plan.background_mode == "backdrop":
                 heights = world_heights(depth, cam.K, cam.cam_to_world_mm())
-                image = composite_backdrop(
-                    rgb, plan.backgrounds[t], owner, catchers[np.clip(geom_map, -1, None) + 1], heights, plan.env.shadows
-                )
+                catcher = catchers[np.clip(geom_map, -1, None) + 1]
+                image = composite_backdrop(rgb, plan.backgrounds[t], owner, catcher, heights, plan.env.shadows)
             elif plan.background_mode == "sky":
                 image = composite_sky(rgb, plan.backgrounds[t], owner)
-            flow = flows.frame(t, geom_map, depth) if flows is not None and plan.sensor[t].exposure_time_s > 0 else None
+            blur = flows is not None and plan.sensor[t].exposure_time_s > 0
+            flow = flows.frame(t, geom_map, depth) if blur else None
             image = apply_effects(image, plan.sensor[t], flow)
             extra = {}
             if store_depth:

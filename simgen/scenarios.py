@@ -23,9 +23,9 @@ from simgen.render.composite import PANORAMA_FOCAL, horizon_row, place_photo, wa
 from simgen.render.effects import sample_effects
 from simgen.scene.actors import add_head_motion, find_clips, load_clip, place, retarget_frames
 from simgen.scene.camera import CameraPose, look_at
-from simgen.scene.scenario import ScenarioConfig
 from simgen.scene.lighting import apply_lighting, sample_lighting
 from simgen.scene.photos import load_photo_set, read_photo
+from simgen.scene.scenario import ScenarioConfig
 from simgen.scene.world import (
     PARKED_CAR_OFFSET,
     EnvironmentParams,

@@ -109,7 +109,8 @@ def _load_shard(name: str, f: h5py.File) -> dict[str, np.ndarray]:
                 data[spec.name] = np.array([len(ds[i]) for i in range(ds.shape[0])], dtype=np.int64)
             elif spec.dtype == "str":
                 raw = f[spec.name][()]
-                data[spec.name] = np.array([v.decode("utf-8") if isinstance(v, bytes) else v for v in raw], dtype=object)
+                texts = [v.decode("utf-8") if isinstance(v, bytes) else v for v in raw]
+                data[spec.name] = np.array(texts, dtype=object)
             else:
                 data[spec.name] = f[spec.name][()]
         except OSError as exc:

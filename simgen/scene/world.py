@@ -390,7 +390,8 @@ def add_environment(spec: mujoco.MjSpec, env: EnvironmentParams, extent: float =
         fill.dir = direction
         fill.pos = [0, 0, 30]
         if k == 0:
-            fill.diffuse = list(env.sky_fill_rgb) if env.sky_fill_rgb is not None else [0.25 * c for c in env.sky_bottom]
+            sky = env.sky_fill_rgb if env.sky_fill_rgb is not None else [0.25 * c for c in env.sky_bottom]
+            fill.diffuse = list(sky)
         else:
             fill.diffuse = [0.18, 0.18, 0.18]
         fill.specular = [0, 0, 0]
