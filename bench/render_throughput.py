@@ -7,6 +7,9 @@ renderer_fps   the same person-frames per second when only drawing the same scen
                segmentation and depth (everything the labels need), one process
 ratio          pipeline_fps / renderer_fps (target >= 0.85)
 two_process_speedup   time of 2 shards in one process / time of the same 2 shards in 2 processes (target >= 1.7)
+effects_ms_per_frame  camera effects (simgen.render.effects, motion blur included) per frame at the render size,
+                      with every effect on at the top of its default range (photos and compositing are part of
+                      pipeline_fps)
 
 Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 48] [--set k=v ...]
 Prints one JSON object.
@@ -60,6 +63,26 @@ def _shard_job(args) -> float:
     return time.perf_counter() - t0
 
 
+def _effects_ms(cfg, frames: int = 20) -> float:
+    """ms per frame of all camera effects at the top of their ranges on a frame-sized image, with motion blur."""
+    import numpy as np
+
+    from simgen.render.effects import CameraEffects, apply_effects
+
+    s = cfg.sensor
+    fx = CameraEffects(exposure_time_s=max(s.exposure_time_s[1], 0.01), defocus_sigma=s.blur_sigma_px[1],
+                       exposure=s.exposure[1], white_balance=0.05, vignetting=0.3, shot_noise=0.5, read_noise=4.0,
+                       gamma=1.1, tone=0.2, chromatic_px=0.8, downscale=0.7, recompress_quality=60)
+    rng = np.random.default_rng(0)
+    img = rng.integers(0, 255, (cfg.render.height, cfg.render.width, 3), dtype=np.uint8)
+    flow = np.full(img.shape[:2] + (2,), 300.0, np.float32)
+    apply_effects(img, fx, flow)
+    t0 = time.perf_counter()
+    for _ in range(frames):
+        apply_effects(img, fx, flow)
+    return (time.perf_counter() - t0) / frames * 1000.0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenario", default="circle")
@@ -101,6 +124,7 @@ def main(argv: list[str] | None = None) -> int:
             parallel = time.perf_counter() - t0
         sequential = pipe_t  # the same two shards, one process
     result = {
+        "effects_ms_per_frame": _effects_ms(cfg),
         "scenario": cfg.name,
         "width": cfg.render.width,
         "height": cfg.render.height,
