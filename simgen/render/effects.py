@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-MOTION_SAMPLES = 7  # samples along each pixel's motion vector
+MOTION_SAMPLES = 5  # samples along each pixel's motion vector
 MIN_BLUR_PX = 0.5  # below this longest motion the blur is skipped
 
 
@@ -94,14 +94,22 @@ def _radius2(h: int, w: int) -> np.ndarray:
 
 
 def motion_blur(img: np.ndarray, flow: np.ndarray, samples: int = MOTION_SAMPLES) -> np.ndarray:
-    """Average `img` along each pixel's motion vector `flow` (H, W, 2 px, centred on the pixel)."""
-    h, w = img.shape[:2]
-    gy, gx = np.mgrid[0:h, 0:w].astype(np.float32)
-    acc = np.zeros(img.shape, np.float32)
+    """Average `img` along each pixel's motion vector `flow` (H, W, 2 px, centred on the pixel); only the box of
+    moving pixels is resampled (a static camera sees only the people move)."""
+    moving = np.abs(flow).max(axis=2) >= 0.25
+    out = img.copy()
+    if not moving.any():
+        return out
+    rows, cols = np.flatnonzero(moving.any(axis=1)), np.flatnonzero(moving.any(axis=0))
+    y0, y1, x0, x1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+    f = flow[y0:y1, x0:x1]
+    gy, gx = np.mgrid[y0:y1, x0:x1].astype(np.float32)
+    acc = np.zeros((y1 - y0, x1 - x0, img.shape[2]), np.float32)
     for s in np.linspace(-0.5, 0.5, samples, dtype=np.float32):
-        acc += cv2.remap(img, gx + s * flow[..., 0], gy + s * flow[..., 1], cv2.INTER_LINEAR,
+        acc += cv2.remap(img, gx + s * f[..., 0], gy + s * f[..., 1], cv2.INTER_LINEAR,
                          borderMode=cv2.BORDER_REPLICATE)
-    return acc / samples
+    out[y0:y1, x0:x1] = (acc * np.float32(1.0 / samples) + 0.5).astype(np.uint8)
+    return out
 
 
 def apply_effects(rgb: np.ndarray, fx: CameraEffects, flow_px_per_s: np.ndarray | None = None) -> np.ndarray:
