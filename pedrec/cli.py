@@ -13,6 +13,7 @@ SUBCOMMANDS: list[str] = [
     "pedrec.commands.lr_find_cmd",
     "pedrec.commands.eval_cmd",
     "pedrec.commands.predict_cmd",
+    "pedrec.commands.sim2real_cmd",
 ]
 
 

@@ -139,16 +139,19 @@ def contact_sheet(
     labels: Sequence[str] | None = None,
     columns: int = 10,
     cell_size: tuple[int, int] = (128, 96),
+    notes: Sequence[str] | None = None,
+    note_colors: Sequence[tuple[int, int, int]] | None = None,
 ) -> np.ndarray:
     """A grid image of person crops, each with its body (yellow) and head (magenta) phi arrow and a caption.
 
-    crops: RGB images (resized to `cell_size` (H, W)); body/head: (N, 2) [theta, phi] degrees.
+    crops: RGB images (resized to `cell_size` (H, W)); body/head: (N, 2) [theta, phi] degrees; notes: an optional
+    third caption line per crop (e.g. the label and the error), drawn in `note_colors` (RGB, default black).
     """
     n = len(crops)
     if n == 0:
         raise ValueError("contact sheet: no crops")
     ch, cw = cell_size
-    caption = 26
+    caption = 38 if notes is not None else 26
     cols = max(1, min(columns, n))
     rows = (n + cols - 1) // cols
     sheet = np.full((rows * (ch + caption), cols * cw, 3), 255, np.uint8)
@@ -164,6 +167,9 @@ def contact_sheet(
         name = labels[i] if labels is not None else str(i)
         cv2.putText(sheet, name, (x0 + 2, y0 + ch + 10), cv2.FONT_HERSHEY_SIMPLEX, 0.32, (0, 0, 0), 1, cv2.LINE_AA)
         cv2.putText(sheet, text, (x0 + 2, y0 + ch + 22), cv2.FONT_HERSHEY_SIMPLEX, 0.32, (0, 0, 0), 1, cv2.LINE_AA)
+        if notes is not None and notes[i]:
+            color = tuple(int(v) for v in note_colors[i]) if note_colors is not None else (0, 0, 0)
+            cv2.putText(sheet, notes[i], (x0 + 2, y0 + ch + 34), cv2.FONT_HERSHEY_SIMPLEX, 0.32, color, 1, cv2.LINE_AA)
     return sheet
 
 

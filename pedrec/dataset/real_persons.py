@@ -75,3 +75,22 @@ class RealPersons(SampleList):
             key=self._ids[index],
             meta={"image": self._images[index], "source_dataset": self._sources[index]},
         )
+
+
+def read_phi_labels(path: str | Path) -> dict[str, float]:
+    """Body-phi labels by person id from a ``{"labels": {"p002": 270, ...}}`` file (body_phi_dev.json), degrees.
+
+    Raises ValueError naming the file and the entry when the file is not of that form or a value is not a finite
+    number.
+    """
+    path = Path(path)
+    data = load_json(path, "orientation labels file")
+    labels = data.get("labels") if isinstance(data, dict) else None
+    if not isinstance(labels, dict):
+        raise ValueError(f"{path}: expected an object with a 'labels' mapping of person id -> degrees")
+    out: dict[str, float] = {}
+    for pid, value in labels.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+            raise ValueError(f"{path}: label of person {pid!r} must be a finite number of degrees, got {value!r}")
+        out[str(pid)] = float(value) % 360.0
+    return out

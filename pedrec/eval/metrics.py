@@ -233,6 +233,24 @@ def orientation_metrics(
     return out
 
 
+def orientation_scores(pred: np.ndarray, gt: np.ndarray, gross_deg: float = 90.0) -> dict[str, float | int | None]:
+    """The sim-to-real orientation figures of phi predictions against labels (degrees, (N,) each):
+
+    acc22_5 and acc45 (shares), mae (deg), median (deg), gross (count of errors > `gross_deg`) and n.
+    """
+    m = orientation_metrics(pred, gt, thresholds=(22.5, 45.0))
+    err = orientation_errors(np.asarray(pred, np.float64).reshape(-1), np.asarray(gt, np.float64).reshape(-1), "phi")
+    m["median"] = float(np.median(err)) if err.size else None
+    m["gross"] = int(np.sum(err > gross_deg))
+    return m
+
+
+def constant_guess_scores(gt: np.ndarray, constants: Sequence[float], gross_deg: float = 90.0) -> dict[str, dict]:
+    """:func:`orientation_scores` of answering one constant phi for every sample, per constant (key: degrees)."""
+    gt = np.asarray(gt, np.float64).reshape(-1)
+    return {f"{c:g}": orientation_scores(np.full_like(gt, float(c)), gt, gross_deg) for c in constants}
+
+
 # --- 2D pose and visibility -------------------------------------------------------------------
 
 

@@ -339,7 +339,7 @@ def test_sim2real_oracle_scores_and_contact_sheet(shared_data, tmp_path):
     import cv2
 
     from pedrec.dataset.kinds import open_kind
-    from pedrec.eval.sim2real import orientation_contact_sheet, real_2d_metrics
+    from pedrec.eval.sim2real import orientation_contact_sheet, real_2d_metrics, real_orientation
 
     ann = shared_data / "coco_sample" / "test_coco.json"
     persons = shared_data / "real_persons" / "persons.json"
@@ -352,10 +352,65 @@ def test_sim2real_oracle_scores_and_contact_sheet(shared_data, tmp_path):
     assert r["real_persons_ap"] == pytest.approx(1.0)
 
     all_real = [real[i] for i in range(len(real))]
-    sheet = orientation_contact_sheet(Oracle(all_real), persons, tmp_path / "sheet.png", columns=13)
-    assert sheet["persons"] == 104
-    img = cv2.imread(str(tmp_path / "sheet.png"))
-    assert img is not None and img.shape[1] == 13 * 96 and img.shape[0] == 8 * (128 + 26) and img.std() > 10
+    result = real_orientation(Oracle(all_real), persons)
+    assert "metrics" not in result and len(result["persons"]) == 104
+    sheet = orientation_contact_sheet(result, tmp_path / "sheet.png", columns=13)
+    img = cv2.imread(sheet)
+    assert img is not None and img.shape[1] == 13 * 96 and img.shape[0] == 8 * (128 + 38) and img.std() > 10
+
+
+def test_real_orientation_scores_labelled_persons_beside_constant_guesses(shared_data, tmp_path):
+    from dataclasses import replace
+
+    from pedrec.dataset.kinds import open_kind
+    from pedrec.dataset.real_persons import read_phi_labels
+    from pedrec.eval.sim2real import persons_table, real_orientation
+
+    persons = shared_data / "real_persons" / "persons.json"
+    labels = read_phi_labels(shared_data / "real_persons" / "body_phi_dev.json")
+    real = open_kind("real_persons", persons)
+    ids = [real[i].key for i in range(len(real))]
+    labelled = [k for k in ids if k in labels]
+    assert len(labelled) == 49
+    # An oracle that is right on all labelled persons but three, which it gets 20, 60 and 150 deg wrong.
+    wrong = {labelled[0]: 20.0, labelled[1]: 60.0, labelled[2]: 150.0}
+    shown = []
+    for i in range(len(real)):
+        s = real[i]
+        phi = (labels.get(s.key, 123.0) + wrong.get(s.key, 0.0)) % 360.0
+        shown.append(replace(s, body_orientation=np.array([90.0, phi]), head_orientation=np.array([90.0, phi])))
+    r = real_orientation(Oracle(shown), persons, labels)
+    m = r["metrics"]
+    assert m["n"] == 49 and m["gross"] == 1
+    assert m["acc22_5"] == pytest.approx(47 / 49) and m["acc45"] == pytest.approx(47 / 49)
+    assert m["mae"] == pytest.approx(230.0 / 49, abs=1e-3)
+    rows = {row["id"]: row for row in r["persons"]}
+    assert rows[labelled[2]]["error"] == pytest.approx(150.0, abs=1e-3)
+    unlabelled = next(k for k in ids if k not in labels)
+    assert "label" not in rows[unlabelled] and rows[unlabelled]["body_phi"] == pytest.approx(123.0, abs=1e-3)
+    # constant guesses are scored on the same labels: 270 deg must give the 34.7 % / 44.9 % / 14 gross
+    c270 = r["constant_guesses"]["270"]
+    assert round(100 * c270["acc22_5"], 1) == 34.7 and round(100 * c270["acc45"], 1) == 44.9 and c270["gross"] == 14
+    assert any(k.startswith("best_") for k in r["constant_guesses"])
+    table = persons_table(r)
+    assert "| model | 95.9 | 95.9 |" in table and f"| {labelled[2]} |" in table
+    with pytest.raises(ValueError, match="does not hold"):
+        real_orientation(Oracle(shown), persons, {"p999": 10.0})
+
+
+def test_sim2real_cli_writes_figures_table_and_sheet(shared_data, tiny_checkpoint, tmp_path):
+    from pedrec.cli import main
+
+    out = tmp_path / "s2r"
+    assert main(["sim2real", "--checkpoint", str(tiny_checkpoint), "--data", str(shared_data), "--out", str(out),
+                 "--batch-size", "16"]) == 0
+    r = json.loads((out / "sim2real.json").read_text())
+    for key in ("real_body_phi_acc22_5", "real_body_phi_acc45", "real_body_phi_mae", "real_body_phi_gross90",
+                "real_2d_ap", "real_pck02"):
+        assert r[key] is not None
+    assert r["real_body_phi_n"] == 49 and len(r["persons"]) == 104
+    assert "constant 270 deg" in (out / "real_persons_orientation.md").read_text()
+    assert (out / "real_persons_orientation.png").is_file()
 
 
 def test_decode_report_spec_and_predict_modules_import_without_torch():
