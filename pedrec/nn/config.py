@@ -24,7 +24,8 @@ class ModelConfig:
     phi_sigma_deg / theta_sigma_deg: soft-label widths for "bins_ce".
     orientation_frame: the frame of the phi the network learns: "camera" (the PedRec labels) or "allocentric"
       (relative to the viewing ray through the hip, :func:`pedrec.geometry.change_phi_frame`).
-    pretrained: local file with torchvision ImageNet or Simple-Baselines pose_resnet weights, or None.
+    pretrained: ``imagenet`` (torchvision's ImageNet weights of the backbone, from torch's hub cache or downloaded),
+      a local file with torchvision ImageNet or Simple-Baselines pose_resnet weights, or None.
     """
 
     backbone: str = "resnet50"

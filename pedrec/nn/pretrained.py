@@ -1,13 +1,22 @@
-"""Load pretrained weights from a local file: a torchvision ImageNet ResNet state dict or a Simple-Baselines
-pose_resnet checkpoint. Nothing is downloaded. Loading is by name and shape; a report lists what matched."""
+"""Load pretrained weights: a local file (a torchvision ImageNet ResNet state dict or a Simple-Baselines
+pose_resnet checkpoint) or ``imagenet``, torchvision's ImageNet weights of the configured backbone.
+
+``imagenet`` goes through torchvision's weights API: the file is read from torch's hub cache
+(``$TORCH_HOME/hub/checkpoints/<file name of the weights' URL>``) when it is there, and downloaded into it when a
+network is (with torchvision's hash check). Every file is read with ``torch.load(weights_only=True)``. Loading is
+by name and shape; a report lists what matched."""
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
+from urllib.parse import urlparse
 
 import torch
 from torch import nn
+from torch.hub import HASH_REGEX
 
 _BACKBONE_PREFIXES = ("conv1.", "bn1.", "layer1.", "layer2.", "layer3.", "layer4.")
 # Simple-Baselines deconv_layers: (ConvT, BN, ReLU) x 3 -> our two shared blocks and both heads' third block.
@@ -65,6 +74,51 @@ def read_state_dict(path: str | Path) -> dict[str, torch.Tensor]:
     return out
 
 
+#: The keyword of ``model.pretrained`` that means torchvision's ImageNet weights of the backbone.
+IMAGENET = "imagenet"
+
+
+def imagenet_weights(backbone: str) -> Any:
+    """torchvision's default ImageNet weights enum member of a backbone name (e.g. ResNet18_Weights.IMAGENET1K_V1)."""
+    from torchvision.models import get_model_weights
+
+    try:
+        return get_model_weights(backbone).DEFAULT
+    except (ValueError, KeyError, AttributeError):
+        raise ValueError(f"model.pretrained: imagenet: torchvision has no ImageNet weights for {backbone!r}") from None
+
+
+def hub_cache_path(url: str) -> Path:
+    """Where torch's hub keeps the file of a weights URL (what torchvision's weights API downloads to)."""
+    return Path(torch.hub.get_dir()) / "checkpoints" / os.path.basename(urlparse(url).path)
+
+
+def resolve_pretrained(spec: str, backbone: str, download: bool = True) -> Path:
+    """The local file of ``model.pretrained``: a path as given, or for ``imagenet`` the hub cache file of the
+    backbone's torchvision weights, downloaded there first when missing and `download` allows (a network is needed
+    once). Raises FileNotFoundError naming the path when the file is not there and cannot be fetched."""
+    if spec != IMAGENET:
+        return Path(spec)
+    weights = imagenet_weights(backbone)
+    path = hub_cache_path(weights.url)
+    if path.is_file():
+        return path
+    if not download:
+        raise FileNotFoundError(f"model.pretrained: imagenet: {path} is not there (torch's hub cache)")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        hash_prefix = HASH_REGEX.search(path.name)
+        torch.hub.download_url_to_file(weights.url, str(path), hash_prefix.group(1) if hash_prefix else None,
+                                       progress=True)
+    except Exception as exc:  # offline, proxy, disk full, hash mismatch: one line naming where the file goes
+        raise FileNotFoundError(
+            f"model.pretrained: imagenet: {path} is not in torch's hub cache and could not be downloaded from "
+            f"{weights.url} ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}); put the file "
+            "there or give a local path"
+        ) from None
+    return path
+
+
 def _targets(key: str) -> tuple[str, ...]:
     if key.startswith("backbone."):
         return (key,)
@@ -76,8 +130,14 @@ def _targets(key: str) -> tuple[str, ...]:
     return ()
 
 
-def load_pretrained(model: nn.Module, path: str | Path) -> LoadReport:
-    """Copy matching backbone (and Simple-Baselines deconv) tensors from ``path`` into ``model``."""
+def load_pretrained(model: nn.Module, path: str | Path, backbone: str | None = None) -> LoadReport:
+    """Copy matching backbone (and Simple-Baselines deconv) tensors from ``path`` into ``model``.
+
+    ``path`` may be ``imagenet`` (:func:`resolve_pretrained`), which needs the ``backbone`` name (default: the
+    model's ``config.backbone``)."""
+    if str(path) == IMAGENET:
+        backbone = backbone or model.config.backbone  # type: ignore[attr-defined]
+        path = resolve_pretrained(IMAGENET, backbone)
     source = read_state_dict(path)
     own = model.state_dict()
     report = LoadReport(str(path))

@@ -231,7 +231,7 @@ def resolve_paths(cfg: TrainConfig, base: Path) -> TrainConfig:
             setattr(d, key, _resolve(getattr(d, key), base))
     if cfg.init_checkpoint:
         cfg.init_checkpoint = _resolve(cfg.init_checkpoint, base)
-    if cfg.model.pretrained:
+    if cfg.model.pretrained and cfg.model.pretrained != "imagenet":  # "imagenet": torchvision's weights API
         cfg.model.pretrained = _resolve(cfg.model.pretrained, base)
     return cfg
 
