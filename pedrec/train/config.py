@@ -16,6 +16,7 @@ from pedrec.config import ConfigError, apply_overrides, deep_merge, from_dict, l
 from pedrec.dataset.kinds import KIND_NAMES, dataset_kind
 from pedrec.geometry import ORIENTATION_FRAMES
 from pedrec.nn.config import ORIENTATION_LOSSES, ORIENTATION_READOUTS
+from pedrec.transforms.photometric import PhotometricConfig
 
 DATASET_KINDS: tuple[str, ...] = KIND_NAMES
 TASK_NAMES: tuple[str, ...] = ("joints_2d", "joints_3d", "visibility", "orientation")
@@ -94,6 +95,9 @@ class AugmentSettings:
     rotation_deg: float = field(default=30.0, metadata={"min": 0.0, "max": 180.0})
     rotation_prob: float = field(default=0.5, metadata={"min": 0.0, "max": 1.0})
     flip_prob: float = field(default=0.5, metadata={"min": 0.0, "max": 1.0})
+    # colour, blur, noise, resolution, JPEG and random erasing of the crop (pedrec.transforms.photometric); off
+    # unless photometric.prob > 0
+    photometric: PhotometricConfig = field(default_factory=PhotometricConfig)
 
 
 @dataclass

@@ -31,6 +31,7 @@ from pedrec.transforms.augment import (
     to_model_frame,
 )
 from pedrec.transforms.crops import BOX_PADDING, box_to_center_size, transform_points, warp_image
+from pedrec.transforms.photometric import apply_photometric
 
 #: Batch keys carrying the label flags of each task (cleared when the task is off in a stage).
 TASK_FLAGS: dict[str, tuple[str, ...]] = {
@@ -222,7 +223,14 @@ class TrainDataset(Dataset):
         sample, hip, image = self._sample(source, index)
         if self.augment.enabled:
             rng = np.random.default_rng([self.seed, epoch, slot])
-            item = augment_sample(sample, rng, self.aug_config, self.c.output_size, image)
+            photometric = None
+            if self.augment.photometric.prob > 0:  # its own stream: turning it on leaves the crops' draws alone
+                prng = np.random.default_rng([self.seed, epoch, slot, 1])
+
+                def photometric(crop: np.ndarray) -> np.ndarray:
+                    return apply_photometric(crop, prng, self.augment.photometric)
+
+            item = augment_sample(sample, rng, self.aug_config, self.c.output_size, image, photometric=photometric)
         else:
             item = encode_sample(sample, NO_AUGMENTATION, self.c.output_size, image)
         return _tensors(item, hip, source)

@@ -23,6 +23,7 @@ place the targets change frame (training and the model-frame scores of `pedrec e
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -180,9 +181,15 @@ def encode_sample(
     output_size: tuple[int, int] = DEFAULT_OUTPUT_SIZE,
     image: np.ndarray | None = None,
     padding: float = BOX_PADDING,
+    photometric: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
-    """Crop, augment and encode one sample into the training batch contract (see the module doc)."""
+    """Crop, augment and encode one sample into the training batch contract (see the module doc).
+
+    `photometric`, if given, changes the uint8 crop's appearance before normalisation (labels untouched).
+    """
     crop, lab = crop_sample(sample, params, output_size, image, padding)
+    if photometric is not None:
+        crop = photometric(crop)
     out_h, out_w = output_size
     v2, v3 = lab["joints_2d_valid"], lab["joints_3d_valid"]
     return {
@@ -209,6 +216,8 @@ def augment_sample(
     config: AugmentConfig = AugmentConfig(),
     output_size: tuple[int, int] = DEFAULT_OUTPUT_SIZE,
     image: np.ndarray | None = None,
+    photometric: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
     """Draw augmentation from `rng` and encode the sample (training path)."""
-    return encode_sample(sample, sample_params(rng, sample.has_orientation, config), output_size, image)
+    params = sample_params(rng, sample.has_orientation, config)
+    return encode_sample(sample, params, output_size, image, photometric=photometric)

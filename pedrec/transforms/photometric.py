@@ -42,11 +42,11 @@ class PhotometricConfig:
         for name in ("prob", "gray_prob", "blur_prob", "lowres_prob", "noise_prob", "jpeg_prob", "erase_prob"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
-                raise ValueError(f"photometric.{name}: {v} is not a probability in [0, 1]")
+                raise ValueError(f"{name}: {v} is not a probability in [0, 1]")
         for name in ("brightness", "contrast", "saturation", "gamma"):
             v = getattr(self, name)
             if not 0.0 <= v < 1.0:
-                raise ValueError(f"photometric.{name}: {v} must be in [0, 1)")
+                raise ValueError(f"{name}: {v} must be in [0, 1)")
         ranges = {
             "blur_sigma_px": (0.0, 20.0),
             "lowres_scale": (0.05, 1.0),
@@ -57,7 +57,7 @@ class PhotometricConfig:
         for name, (lo, hi) in ranges.items():
             a, b = getattr(self, name)
             if not lo <= a <= b <= hi:
-                raise ValueError(f"photometric.{name}: [{a}, {b}] must satisfy {lo} <= low <= high <= {hi}")
+                raise ValueError(f"{name}: [{a}, {b}] must satisfy {lo} <= low <= high <= {hi}")
 
 
 def _u(rng: np.random.Generator, r: Range) -> float:

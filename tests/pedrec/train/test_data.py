@@ -152,3 +152,31 @@ def test_cached_loader_is_deterministic_and_cache_independent(tiny_dataset):
     third = _batches(fresh.loader, fresh.sampler, 0)
     for x, y, z in zip(first, again, third, strict=True):
         assert torch.equal(x["image"], y["image"]) and torch.equal(x["image"], z["image"])
+
+
+def test_photometric_augmentation_changes_only_the_image_and_keeps_the_crop_draws(tiny_dataset):
+    from pedrec.transforms.photometric import PhotometricConfig
+
+    src = [DatasetReader(tiny_dataset)]
+    plain = TrainDataset(src, (64, 32), AugmentSettings(flip_prob=0.5), seed=4)
+    photo = TrainDataset(src, (64, 32), AugmentSettings(flip_prob=0.5, photometric=PhotometricConfig(prob=1.0)),
+                         seed=4)
+    changed = 0
+    for slot in range(6):
+        a, b = plain[(0, slot, 0, slot % len(src[0]))], photo[(0, slot, 0, slot % len(src[0]))]
+        for k in a:
+            if k != "image":
+                assert torch.equal(a[k], b[k]), k  # labels and the geometric draw are the same
+        assert torch.equal(b["image"], photo[(0, slot, 0, slot % len(src[0]))]["image"])  # seeded
+        changed += not torch.equal(a["image"], b["image"])
+    assert changed == 6
+
+
+def test_photometric_config_errors_name_the_dotted_key(tmp_path):
+    from pedrec.config import ConfigError
+    from pedrec.train.config import load_train_config
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("name: x\naugment:\n  photometric: {prob: 2.0}\n")
+    with pytest.raises(ConfigError, match=r"augment\.photometric\.prob"):
+        load_train_config(cfg)

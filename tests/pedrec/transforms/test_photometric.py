@@ -46,9 +46,9 @@ def test_each_step_alone_is_off_at_zero_range():
 
 
 def test_bad_values_name_the_field():
-    with pytest.raises(ValueError, match="photometric.prob"):
+    with pytest.raises(ValueError, match="^prob: "):
         PhotometricConfig(prob=1.5).validate()
-    with pytest.raises(ValueError, match="photometric.jpeg_quality"):
+    with pytest.raises(ValueError, match="^jpeg_quality: "):
         PhotometricConfig(jpeg_quality=(90.0, 20.0)).validate()
     with pytest.raises(ValueError, match="uint8"):
         apply_photometric(np.zeros((4, 4, 3), np.float32), np.random.default_rng(0), PhotometricConfig(prob=1.0))
