@@ -226,3 +226,14 @@ def print_art(kind: str, seed: int, h: int = 96, w: int = 128) -> np.ndarray:
         if rng.random() < 0.5:
             text_line(_word(rng), int(0.85 * h), 0.7)
     return img.astype(np.float32) / 255.0
+
+
+def fabric_image(fab: Fabric, width_m: float, z_top: float, height_m: float, size: int = 128) -> np.ndarray:
+    """(size, size, 3) uint8 swatch of fab for a shell: columns run width_m around, rows run down from z_top
+    (row 0 = the top = v 1), in the same pattern coordinates (pv = height) as the painted body."""
+    rows, cols = np.divmod(np.arange(size * size), size)
+    pu = ((cols + 0.5) / size * width_m).astype(np.float32)
+    pv = (z_top - (rows + 0.5) / size * height_m).astype(np.float32)
+    noise = Noise(size, rows, cols, fab.seed)
+    col = fabric_colour(fab, pu, pv, noise, np.arange(size * size), max(width_m, height_m) / size)
+    return (np.clip(col, 0, 1) * 255 + 0.5).astype(np.uint8).reshape(size, size, 3)

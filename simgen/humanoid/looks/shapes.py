@@ -4,6 +4,7 @@ neck and back under long hair, and the hips and legs under skirts)."""
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 
@@ -219,3 +220,22 @@ def nearest_surface(points: np.ndarray, verts: np.ndarray, normals: np.ndarray) 
     d = ((points[:, None, :] - verts[None, :, :]) ** 2).sum(-1)
     k = d.argmin(1)
     return verts[k], normals[k]
+
+
+def hull_radii(pts: np.ndarray, centre: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Distance from centre to the convex hull of 2D pts along each angle."""
+    hull = cv2.convexHull(pts.astype(np.float32)).reshape(-1, 2).astype(np.float64)
+    a = hull - centre
+    b = np.roll(a, -1, axis=0)
+    d = np.stack([np.cos(angles), np.sin(angles)], 1)
+    out = np.zeros(len(angles))
+    for k, dk in enumerate(d):
+        # ray (t * dk) against each edge a + u (b - a)
+        e = b - a
+        den = dk[0] * e[:, 1] - dk[1] * e[:, 0]
+        ok = np.abs(den) > 1e-12
+        t = np.where(ok, (a[:, 0] * e[:, 1] - a[:, 1] * e[:, 0]) / np.where(ok, den, 1), -1)
+        u = np.where(ok, (a[:, 0] * dk[1] - a[:, 1] * dk[0]) / np.where(ok, den, 1), -1)
+        hit = ok & (t > 0) & (u >= -1e-9) & (u <= 1 + 1e-9)
+        out[k] = t[hit].max() if hit.any() else 0.0
+    return out
