@@ -200,6 +200,7 @@ def _ponytail(head: Head, hair: Hair, vol: float, tex: np.ndarray, braid: bool) 
     r[0] *= 0.6
     v, f = tube(path, r, sides=8)
     d = v - path.mean(0)
-    uv = np.stack([(np.arctan2(d[:, 1], d[:, 0]) + np.pi) / (2 * np.pi), 1 - (p0[2] - v[:, 2]) / max(L, 1e-3)], 1)
+    uv = np.clip(np.stack([(np.arctan2(d[:, 1], d[:, 0]) + np.pi) / (2 * np.pi),
+                           1 - (p0[2] - v[:, 2]) / max(L * 1.1, 1e-3)], 1), 0, 1)
     return Accessory(name="hair_tail", vertices=v, faces=f, rgb=tuple(hair.rgb), texture=tex,
                      uv=uv.astype(np.float32), skin=("head", "neck"))

@@ -61,7 +61,8 @@ def _build_raster(uv: np.ndarray, face_uv: np.ndarray, size: int) -> UVRaster:
     ids = np.full((size, size), -1, dtype=np.int32)
     fixed = np.round((corners - 0.5) * (1 << _SHIFT)).astype(np.int32)  # texel centres at +0.5
     # Small triangles last so they are not painted over by big neighbours sharing their edge texels.
-    area = np.abs(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]))
+    e1, e2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    area = np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
     for f in np.argsort(-area, kind="stable"):
         cv2.fillConvexPoly(ids, fixed[f], int(f), lineType=cv2.LINE_8, shift=_SHIFT)
     flat = ids.ravel()
