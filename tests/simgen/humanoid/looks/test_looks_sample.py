@@ -3,8 +3,8 @@ import json
 import numpy as np
 import pytest
 
-from simgen.humanoid.looks import look_from_dict, look_to_dict, sample_look
 from simgen.humanoid.looks import look as L
+from simgen.humanoid.looks import look_from_dict, look_to_dict, sample_look
 
 
 def _signature(look) -> tuple:
