@@ -48,9 +48,10 @@ class Ctx:
         self.rho = rho
         self.r_neck = float(np.median(rho[neck])) if neck.any() else 0.055 * self.s
         self.nang = np.arctan2(self.y, self.x - self.xn)  # azimuth around the neck axis
+        self.lowest_hem = np.inf  # an untucked top reaches at least this low (set from the bottoms' waist)
 
     def hem_z(self, hem: float) -> float:
-        return self.zh - hem * (self.zh - self.za)
+        return min(self.zh - hem * (self.zh - self.za), self.lowest_hem)
 
 
 def _neck_open(c: Ctx, top: Top, idx: np.ndarray) -> np.ndarray:
@@ -193,8 +194,22 @@ def paint_top(col: np.ndarray, c: Ctx, top: Top, look: Look, inner_visible: bool
     if wa.any():
         fold = np.sin(zs[wa] * 2 * np.pi / 0.03 + 3 * c.noise("mid", idx[wa]))
         col[idx[wa]] *= (1 + 0.04 * fold)[:, None]
+    _shadow_below(col, c, idx, hz, top.sleeve)
     del xs
     return idx
+
+
+def _shadow_below(col: np.ndarray, c: Ctx, covered: np.ndarray, hz: float, sleeve: float | None) -> None:
+    """The garment's edge stands off the body: darken a band just below its hem and past its sleeve ends."""
+    F, s = c.F, c.s
+    free = np.ones(len(F.pos), bool)
+    free[covered] = False
+    band = free & (c.z < hz) & (c.z > hz - 0.025 * s) & ~np.isin(F.region, ARMS)
+    k = np.flatnonzero(band)
+    col[k] *= (0.72 + 0.28 * (hz - c.z[k]) / (0.025 * s))[:, None]
+    if sleeve is not None and 0.02 < sleeve < 1.0:
+        cuff = np.flatnonzero(free & (F.arm_t > sleeve) & (F.arm_t < sleeve + 0.05))
+        col[cuff] *= (0.75 + 0.25 * (F.arm_t[cuff] - sleeve) / 0.05)[:, None]
 
 
 def _collar_details(col, c: Ctx, top: Top, idx, front, on_body) -> None:
@@ -375,7 +390,12 @@ def paint_bottom(col: np.ndarray, c: Ctx, b: Bottom, look: Look, top_tucked: boo
         cord = front & (zs > zw - 0.12 * s) & (zs < zw - 0.01 * s) & np.any([_line(ys, d * 0.012 * s, 0.002)
                                                                             for d in (-1, 1)], axis=0)
         _blend(col, idx[cord], (0.9, 0.9, 0.88), 0.8)
-    # Hem.
+    # Hem, and the shadow it casts on the leg below.
+    if b.length < 0.97 and b.kind != "skirt":
+        free = np.ones(len(F.pos), bool)
+        free[idx] = False
+        legs = np.flatnonzero(free & F.where(*LEGS) & (F.leg_t > b.length) & (F.leg_t < b.length + 0.04))
+        col[legs] *= (0.75 + 0.25 * (F.leg_t[legs] - b.length) / 0.04)[:, None]
     if b.length < 0.97:
         hem = on_leg & (lt > b.length - (0.03 if b.kind != "skirt" else 0.015))
         col[idx[hem]] *= 0.88 if b.kind != "shorts" or not denim else 1.1

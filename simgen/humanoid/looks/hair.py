@@ -157,13 +157,16 @@ def _curtain(head: Head, hair: Hair, length: float, vol: float, tex: np.ndarray,
     z_end = head.ears[2] - length
     cmap = CylinderMap(pts, head.centre[:2], z_end - 0.05, head.top_z + 0.02, dz=0.01, cols=72)
     rng = np.random.default_rng(hair.seed + 1)
-    phis = np.linspace(phi0, 2 * np.pi - phi0, cols)
-    phis = np.where(phis > np.pi, phis - 2 * np.pi, phis)
-    side = np.abs(np.cos(phis))  # 1 at the sides, 0 behind
+    u = np.linspace(0, 1, cols)
+    side = np.abs(np.cos(phi0 + u * (2 * np.pi - 2 * phi0)))  # 1 at the sides, 0 behind
     ends = z_end + (0.03 * side + rng.uniform(-0.008, 0.008, cols)) * s
     t = np.linspace(0, 1, rows)
     Z = top + (ends[None, :] - top) * t[:, None] ** 1.1
-    P = np.broadcast_to(phis, Z.shape)
+    # Below the chin the hair gathers behind the back instead of spreading over the whole shoulder width.
+    depth = np.clip((head.lm["chin"][2] - Z.mean(1)) / (0.12 * s), 0, 1)
+    lo = phi0 + (np.radians(128) - phi0) * depth * depth * (3 - 2 * depth)
+    P = lo[:, None] + u[None, :] * (2 * np.pi - 2 * lo[:, None])
+    P = np.where(P > np.pi, P - 2 * np.pi, P)
     gap = vol + 0.005 * s
     R = cmap.radius(Z, P) + gap
     for i in range(1, rows):  # hair falls: it never tucks in faster than it hangs

@@ -30,6 +30,8 @@ def paint_colours(look: Look, mesh: BodyMesh, work: int) -> tuple[np.ndarray, ob
     paint_face(col, F, look, noise)
     paint_scalp(col, F, look, noise)
     c = Ctx(F, noise)
+    if look.bottom.kind != "none" and not look.top.tucked and look.top.kind != "tank":
+        c.lowest_hem = c.zh + (look.bottom.rise - 0.035) * c.s  # no bare belly between top and bottoms
     paint_socks(col, c, look.socks)
     if look.top.tucked:
         paint_top(col, c, look.top, look)

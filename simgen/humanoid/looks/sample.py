@@ -172,7 +172,7 @@ def _top(rng, kind: str, group: str, female: bool, season: str, bright: float, o
         fab = _fabric(rng, colour, plain_heavy, "knit", bright)
         sleeve = {"tshirt": rng.uniform(0.2, 0.34), "longsleeve": rng.uniform(0.92, 1.0), "tank": 0.0}[kind]
         neck = _pick(rng, {"crew": 0.7, "v": 0.2, "scoop": 0.1 if female else 0.02})
-        return Top(kind=kind, fabric=fab, sleeve=_r(sleeve), hem=_r(rng.uniform(0.04, 0.16)), neckline=neck,
+        return Top(kind=kind, fabric=fab, sleeve=_r(sleeve), hem=_r(rng.uniform(-0.03, 0.06)), neckline=neck,
                    print=_pick(rng, _PRINT_TABLE | ({"graphic": 0.3, "text": 0.2} if group == "child" else {})),
                    print_rgb=pal.contrast(colour, rng), print_seed=int(rng.integers(1 << 30)),
                    trim_rgb=colour, tucked=False)
@@ -192,7 +192,7 @@ def _top(rng, kind: str, group: str, female: bool, season: str, bright: float, o
         if sleeve > 0.5 and rng.random() < 0.3:
             sleeve = rng.uniform(0.55, 0.75)  # rolled up
         neck = {"shirt": "collar", "polo": "polo", "blouse": _pick(rng, {"collar": 0.4, "v": 0.3, "scoop": 0.3})}[kind]
-        return Top(kind=kind, fabric=fab, sleeve=_r(sleeve), hem=_r(rng.uniform(0.05, 0.18)), neckline=neck,
+        return Top(kind=kind, fabric=fab, sleeve=_r(sleeve), hem=_r(rng.uniform(0.0, 0.09)), neckline=neck,
                    closure="buttons" if kind != "polo" or rng.random() < 0.5 else "placket",
                    trim_rgb=pal.jitter((0.9, 0.9, 0.88) if rng.random() < 0.5 else colour, rng, 0.01, 0.05, 0.05),
                    pockets=kind == "shirt" and rng.random() < 0.5,
@@ -202,7 +202,7 @@ def _top(rng, kind: str, group: str, female: bool, season: str, bright: float, o
         fab = _fabric(rng, colour, {"plain": 0.6, "heather": 0.2, "stripes": 0.12, "colorblock": 0.04,
                                     "checks": 0.04}, "wool", bright, scale=(0.03, 0.08))
         cardigan = group == "elderly" and rng.random() < 0.5 or rng.random() < 0.15
-        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.9, 1.0)), hem=_r(rng.uniform(0.02, 0.14)),
+        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.9, 1.0)), hem=_r(rng.uniform(-0.02, 0.06)),
                    neckline=_pick(rng, {"crew": 0.55, "v": 0.3, "turtle": 0.15}) if not cardigan else "v",
                    closure="buttons" if cardigan else "none", open_front=cardigan and rng.random() < 0.5,
                    trim_rgb=colour)
@@ -210,7 +210,7 @@ def _top(rng, kind: str, group: str, female: bool, season: str, bright: float, o
         colour = pal.cloth_colour(rng, bright=bright * 1.2)
         fab = _fabric(rng, colour, {"plain": 0.75, "heather": 0.2, "colorblock": 0.05}, "knit", bright)
         zip_ = rng.random() < 0.35
-        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.93, 1.0)), hem=_r(rng.uniform(0.04, 0.14)),
+        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.93, 1.0)), hem=_r(rng.uniform(0.0, 0.08)),
                    neckline="hood", closure="zipper" if zip_ else "none", open_front=zip_ and rng.random() < 0.4,
                    print=_pick(rng, {"none": 0.5, "text": 0.25, "logo": 0.2, "graphic": 0.05}) if not zip_ else "none",
                    print_rgb=pal.contrast(colour, rng), print_seed=int(rng.integers(1 << 30)),
@@ -234,7 +234,7 @@ def _top(rng, kind: str, group: str, female: bool, season: str, bright: float, o
         if weave == "leather":
             colour = pal.cloth_colour(rng, ("black", "brown", "tan", "burgundy", "charcoal"))
         fab = _fabric(rng, colour, {"plain": 0.85, "colorblock": 0.1, "camo": 0.05}, weave, bright)
-        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.95, 1.05)), hem=_r(rng.uniform(0.0, 0.12)),
+        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.95, 1.05)), hem=_r(rng.uniform(-0.03, 0.06)),
                    neckline=_pick(rng, {"high": 0.4, "collar": 0.4, "hood": 0.2}) if kind == "jacket" else "high",
                    closure="zipper" if weave != "denim" else "buttons", open_front=rng.random() < 0.55,
                    trim_rgb=pal.jitter(colour, rng, 0.0, 0.05, 0.2), pockets=True)
@@ -243,7 +243,7 @@ def _top(rng, kind: str, group: str, female: bool, season: str, bright: float, o
                                         "burgundy"), bright=bright)
         fab = _fabric(rng, colour, {"plain": 0.7, "pinstripes": 0.12, "checks": 0.08, "heather": 0.1}, "wool",
                       bright, scale=(0.01, 0.03))
-        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.97, 1.02)), hem=_r(rng.uniform(0.1, 0.2)),
+        return Top(kind=kind, fabric=fab, sleeve=_r(rng.uniform(0.97, 1.02)), hem=_r(rng.uniform(0.05, 0.14)),
                    neckline="lapel", closure="buttons", open_front=True, trim_rgb=colour, pockets=True)
     colour = pal.cloth_colour(rng, pal.OUTERWEAR, bright=bright)  # coat
     fab = _fabric(rng, colour, {"plain": 0.7, "heather": 0.12, "checks": 0.08, "plaid": 0.1}, "wool", bright,

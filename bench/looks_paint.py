@@ -1,0 +1,66 @@
+"""Painting speed of looks: UV texture per body at 1024 and accessories, on one core.
+
+first_s        the first paint of the process (builds the shared UV raster of the topology once)
+new_body_s     a paint on a body not seen before (per-body texel fields + painting): the per-person cost
+same_body_s    repainting another look on a body already seen (fields cached)
+accessories_s  accessories(look, mesh) per body
+Bodies are Anny rest-pose bodies from the dev stand-in (tools/anny_standin.py); building them is not timed.
+
+Usage: PYTHONPATH=. python bench/looks_paint.py [--bodies 4] [--size 1024]
+Prints one JSON object.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+
+for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(var, "1")
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bodies", type=int, default=4)
+    ap.add_argument("--size", type=int, default=1024)
+    a = ap.parse_args()
+    import cv2
+    import numpy as np
+
+    cv2.setNumThreads(1)
+    from simgen.humanoid.looks import accessories, paint_texture, sample_look
+    from tools.anny_standin import anny_body_mesh
+
+    rng = np.random.default_rng(0)
+    bodies = [anny_body_mesh(gender=float(rng.uniform()), age=float(rng.uniform(0.3, 1.0)),
+                             weight=float(rng.uniform(0.2, 0.8)), height=float(rng.uniform(0.2, 0.8)))
+              for _ in range(a.bodies + 1)]
+    looks = [sample_look(s) for s in range(3 * a.bodies + 3)]
+    t = time.perf_counter()
+    paint_texture(looks[0], bodies[0], a.size)
+    first = time.perf_counter() - t
+    new, same, acc = [], [], []
+    for i, body in enumerate(bodies[1:]):
+        t = time.perf_counter()
+        paint_texture(looks[3 * i + 1], body, a.size)
+        new.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        paint_texture(looks[3 * i + 2], body, a.size)
+        same.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        accessories(looks[3 * i + 3], body)
+        acc.append(time.perf_counter() - t)
+    print(json.dumps({"bench": "looks_paint", "size": a.size, "bodies": a.bodies, "first_s": round(first, 3),
+                      "new_body_s": round(float(np.median(new)), 3), "new_body_max_s": round(max(new), 3),
+                      "same_body_s": round(float(np.median(same)), 3),
+                      "accessories_s": round(float(np.median(acc)), 3), "cpu": platform.processor() or
+                      platform.machine(), "load_avg_1m": round(os.getloadavg()[0], 2)}))
+
+
+if __name__ == "__main__":
+    main()
