@@ -56,38 +56,38 @@ def hair_texture(rgb, seed: int, curly: bool, size: int = 128) -> np.ndarray:
     return (np.clip(img, 0, 1) * 255 + 0.5).astype(np.uint8)
 
 
-def _compact(v: np.ndarray, f: np.ndarray, uv: np.ndarray | None = None):
-    used = np.unique(f)
-    remap = -np.ones(len(v), np.int64)
-    remap[used] = np.arange(len(used))
-    return v[used], remap[f].astype(np.int32), (None if uv is None else uv[used])
-
-
-def cap_surface(head: Head, offset_fn, cover: np.ndarray | None, rows: int = 16, cols: int = 36,
-                theta_max: float = THETA_MAX, min_cover: float = 0.03):
-    """A shell over the scalp: offset_fn(theta, phi, cover) -> metres above the skin; keeps cells with cover."""
-    th = np.linspace(0.12, theta_max, rows)
+def cap_surface(head: Head, offset_fn, cover, rows: int = 16, cols: int = 36, theta_max: float = THETA_MAX):
+    """A shell over the scalp down to where cover (points -> 0..1) first drops below 0.5 along each meridian, so
+    its lower edge follows the hairline or hat band smoothly. offset_fn(theta, phi, t) gives the height above the
+    skin (t: 0 at the crown .. 1 at the edge). Returns (vertices, faces, uv)."""
     ph = np.linspace(-np.pi, np.pi, cols + 1)
-    T, P = np.meshgrid(th, ph, indexing="ij")
-    skin = head.map.point(T, P)
-    cov = hair_cover(skin.reshape(-1, 3), head.lm, "short", False).reshape(T.shape) if cover is None else cover(skin)
-    # The shell rises from the skin over a band of a few grid cells, not in one step at the hairline.
-    soft = cv2.GaussianBlur(np.concatenate([cov[:, -4:-1], cov, cov[:, 1:4]], 1).astype(np.float32), (0, 0),
-                            1.1)[:, 3:-3]
-    off = offset_fn(T, P, np.minimum(soft, cov * 0 + 1) * (cov > 0.03))
+    fine = np.linspace(0.05, theta_max, 72)
+    Tf, Pf = np.meshgrid(fine, ph, indexing="ij")
+    cov = cover(head.map.point(Tf, Pf))  # (72, cols + 1)
+    below = cov < 0.5
+    first = np.where(below.any(0), below.argmax(0), len(fine) - 1)
+    edge = fine[np.maximum(first - 1, 1)]
+    edge = np.convolve(np.r_[edge[-3:-1], edge, edge[1:3]], np.ones(5) / 5, mode="valid")  # smooth the edge
+    t = np.linspace(0, 1, rows)
+    T = 0.1 + (edge[None, :] - 0.1) * t[:, None]
+    P = np.broadcast_to(ph, T.shape)
+    off = offset_fn(T, P, np.broadcast_to(t[:, None], T.shape))
     v = head.map.point(T, P, off).reshape(-1, 3)
-    pole = head.map.point(np.array([0.0]), np.array([0.0]), offset_fn(np.zeros(1), np.zeros(1), np.ones(1)))
+    pole = head.map.point(np.array([0.0]), np.array([0.0]), offset_fn(np.zeros(1), np.zeros(1), np.zeros(1)))
     v = np.concatenate([v, pole])
-    uv = np.concatenate([np.stack([(P.ravel() + np.pi) / (2 * np.pi), 1.0 - T.ravel() / theta_max], 1),
+    uv = np.concatenate([np.stack([(P.ravel() + np.pi) / (2 * np.pi), 1.0 - np.repeat(t, cols + 1)], 1),
                          [[0.5, 1.0]]])
     f = grid_faces(rows, cols + 1)
     j = np.arange(cols)
-    fan = np.stack([np.full(cols, len(v) - 1), j + 1, j], 1)
-    f = np.concatenate([f, fan])
-    cflat = np.concatenate([cov.ravel(), [1.0]])
-    f = f[(cflat[f] > min_cover).all(1)]
+    f = np.concatenate([f, np.stack([np.full(cols, len(v) - 1), j + 1, j], 1)])
     f = orient_outward(v, f, head.centre)
-    return _compact(v.astype(np.float32), f, uv.astype(np.float32))
+    return v.astype(np.float32), f, uv.astype(np.float32)
+
+
+def edge_taper(t: np.ndarray, width: float = 0.22) -> np.ndarray:
+    """1 over most of a cap, falling smoothly to 0 over the last width of the way to its edge."""
+    x = np.clip((1.0 - t) / width, 0, 1)
+    return x * x * (3 - 2 * x)
 
 
 def _bumps(shape: tuple[int, int], seed: int, cells: int) -> np.ndarray:
@@ -114,9 +114,9 @@ def hair_parts(head: Head, hair: Hair, under_hat: bool = False) -> list[Accessor
     if not under_hat:
         bump = _bumps((16, 37), hair.seed, 6 if style == "curly" else 4) if curly else None
 
-        def offset(T, P, cov):
-            side = 0.55 + 0.45 * np.cos(np.clip(T, 0, np.pi)) ** 2  # fuller on top
-            o = vol * np.clip(cov, 0, 1) ** 0.8 * (side if style not in ("afro",) else 1.0)
+        def offset(T, P, t):
+            fuller = 0.55 + 0.45 * np.cos(np.clip(T, 0, np.pi)) ** 2  # fuller on top
+            o = vol * edge_taper(t, 0.3 if curly else 0.2) * (fuller if style != "afro" else 1.0)
             if style == "side_part":
                 o = o * (1.0 + 0.35 * np.tanh(3 * np.sin(P)) * (T < 1.4))
             if bump is not None and T.shape == bump.shape:

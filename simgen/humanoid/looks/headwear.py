@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from simgen.humanoid.looks.accessory import Accessory
-from simgen.humanoid.looks.hair import Head, cap_surface
+from simgen.humanoid.looks.hair import Head, cap_surface, edge_taper
 from simgen.humanoid.looks.look import Headwear, Look
 from simgen.humanoid.looks.shapes import blob, double_sided, grid_faces, orient_outward, tube
 from simgen.humanoid.looks.skin import _smoothstep
@@ -52,7 +52,7 @@ def headwear_parts(head: Head, hw: Headwear, hair_volume: float, seed: int) -> l
     rgb = tuple(hw.rgb)
     if kind in ("cap", "cap_back"):
         cover = _band_cover(head, 0.038, 0.03, 0.0)
-        v, f, uv = cap_surface(head, lambda T, P, c: (0.006 * s + under) * np.clip(c * 3, 0, 1) + 0.002 * s, cover,
+        v, f, uv = cap_surface(head, lambda T, P, t: (0.006 * s + under) * edge_taper(t, 0.1) + 0.002 * s, cover,
                                rows=12, cols=32, theta_max=1.9)
         out.append(Accessory(name="cap", vertices=v, faces=f, rgb=rgb, texture=None, uv=None, skin=("head",)))
         out.append(_visor(head, 0.0 if kind == "cap" else np.pi, 0.033, 0.026, -0.004, 0.004 * s + under, rgb))
@@ -61,7 +61,7 @@ def headwear_parts(head: Head, hw: Headwear, hair_volume: float, seed: int) -> l
         out.append(Accessory(name="cap_button", vertices=v, faces=f, rgb=rgb, texture=None, uv=None, skin=("head",)))
     elif kind == "beanie":
         cover = _band_cover(head, 0.03, -0.008, -0.035)
-        v, f, uv = cap_surface(head, lambda T, P, c: (0.009 * s + under) * np.clip(c * 3, 0, 1) + 0.002 * s, cover,
+        v, f, uv = cap_surface(head, lambda T, P, t: (0.009 * s + under) * edge_taper(t, 0.08) + 0.002 * s, cover,
                                rows=14, cols=32, theta_max=2.1)
         tex = _knit_texture(hw.rgb, hw.rgb2, seed, cuff=True)
         uv = uv.copy()
@@ -86,7 +86,7 @@ def headwear_parts(head: Head, hw: Headwear, hair_volume: float, seed: int) -> l
                                                                           lm["chin"][2] - 0.02 * s,
                                                                           p[:, 2]).reshape(shp)
 
-        v, f, uv = cap_surface(head, lambda T, P, c: (0.008 * s + under) * np.clip(c * 2, 0, 1) + 0.003 * s, cover,
+        v, f, uv = cap_surface(head, lambda T, P, t: (0.008 * s + under) * edge_taper(t, 0.1) + 0.003 * s, cover,
                                rows=18, cols=36, theta_max=2.6)
         out.append(Accessory(name="headscarf", vertices=v, faces=f, rgb=rgb, texture=None, uv=None,
                              skin=("head", "neck")))

@@ -163,12 +163,13 @@ def paint_face(col: np.ndarray, F: BodyFields, look: Look, noise: Noise) -> None
                  & (p[:, 2] > chin[2] - 0.012 * s)) & front
         m &= ~np.isin(np.arange(len(idx)), lips)
         bi = np.flatnonzero(m)
+        edge = _smoothstep(0.0, 0.01 * s, np.minimum(cheek_line[bi] - p[bi, 2], p[bi, 2] - chin[2] + 0.035 * s))
         if kind == "stubble":
-            dens = np.clip(0.28 + 0.18 * noise("fine", idx[bi]), 0, 0.5)
-            _blend(col, idx[bi], 0.6 * hair + 0.4 * skin * 0.35, dens)
+            dens = np.clip(0.22 + 0.04 * noise("fine", idx[bi]), 0, 0.35) * (edge if kind != "moustache" else 1)
+            _blend(col, idx[bi], 0.5 * hair + 0.5 * skin * 0.4, dens)
         else:
-            dens = np.clip(0.8 + 0.3 * noise("fine", idx[bi]), 0, 0.95)
-            _blend(col, idx[bi], hair, dens)
+            dens = np.clip(0.85 + 0.1 * noise("fine", idx[bi]), 0, 0.95) * (edge if kind == "full" else 1.0)
+            _blend(col, idx[bi], hair * (1 + 0.15 * noise("fine", idx[bi]))[:, None], dens)
 
 
 SIDE_HAIRLINE = {"afro": 0.03, "curly": 0.022, "long": 0.012, "bob": 0.012, "ponytail": 0.015, "bun": 0.015,
