@@ -124,7 +124,7 @@ def default_look(seed: int, mesh: BodyMesh) -> Look:
 
 
 def render_sheet(seeds: Sequence[int], out: Path, body_fn: Callable[[int], BodyMesh] = default_body,
-                 look_fn: Callable[[int, BodyMesh], Look] = default_look, tile: tuple[int, int] = (76, 168),
+                 look_fn: Callable[[int, BodyMesh], Look] = default_look, tile: tuple[int, int] = (80, 176),
                  columns: int = 8, quality: int = 88) -> Path:
     """Render every seed's body in the four VIEWS and tile them (columns bodies per row); write JPG or PNG."""
     from tqdm import tqdm  # noqa: PLC0415

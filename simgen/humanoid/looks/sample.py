@@ -8,6 +8,8 @@ people muted colours, cardigans, coats, flat shoes, glasses and hats more often.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from simgen.humanoid.looks import palettes as pal
@@ -84,7 +86,9 @@ def sample_look(seed: int, *, age_years: float | None = None, femininity: float 
                 eyeliner=_r(rng.uniform(0.3, 1.0) if female and group != "child" and rng.random() < 0.3 else 0.0))
 
     top, outer = _tops(rng, group, female, season, bright)
-    bottom = _bottom(rng, group, female, season, bright, top)
+    top = _off_skin(rng, top, skin_rgb)
+    outer = _off_skin(rng, outer, skin_rgb) if outer is not None else None
+    bottom = _off_skin(rng, _bottom(rng, group, female, season, bright, top), skin_rgb)
     shoes, socks = _feet(rng, group, female, season, bright, bottom)
     headwear = _headwear(rng, group, female, season, hair)
     glasses = _pick(rng, {"none": 0.8 if group != "elderly" else 0.4, "glasses": 0.12 if group != "elderly" else 0.55,
@@ -92,6 +96,16 @@ def sample_look(seed: int, *, age_years: float | None = None, femininity: float 
     bag = _bag(rng, group, female)
     return Look(seed=int(seed), age_group=group, femininity=_r(fem), skin=skin, face=face, hair=hair, top=top,
                 outer=outer, bottom=bottom, shoes=shoes, socks=socks, headwear=headwear, glasses=glasses, bag=bag)
+
+
+def _off_skin(rng, garment, skin: RGB):
+    """Re-colour a garment whose colour is close to the skin tone (it would read as bare skin)."""
+    fab = garment.fabric
+    for _ in range(6):
+        if np.linalg.norm(np.subtract(fab.rgb, skin)) >= 0.16:
+            break
+        fab = dataclasses.replace(fab, rgb=pal.cloth_colour(rng))
+    return dataclasses.replace(garment, fabric=fab)
 
 
 def _hair(rng, group: str, female: bool, pigment: float, rgb: RGB) -> Hair:
