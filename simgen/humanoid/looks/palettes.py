@@ -80,7 +80,7 @@ def iris_colour(rng: np.random.Generator, pigment: float) -> RGB:
 
 # Clothing colours: name -> (sRGB, weight). Muted everyday colours dominate.
 CLOTH = {
-    "black": ((0.05, 0.05, 0.055), 10.0), "charcoal": ((0.17, 0.17, 0.18), 6.0), "grey": ((0.42, 0.42, 0.43), 6.0),
+    "black": ((0.05, 0.05, 0.055), 7.0), "charcoal": ((0.17, 0.17, 0.18), 6.0), "grey": ((0.42, 0.42, 0.43), 6.0),
     "light_grey": ((0.68, 0.68, 0.68), 4.0), "white": ((0.90, 0.90, 0.88), 7.0), "cream": ((0.88, 0.84, 0.74), 2.5),
     "navy": ((0.08, 0.11, 0.22), 7.0), "dark_blue": ((0.12, 0.20, 0.38), 3.0), "denim_blue": ((0.25, 0.36, 0.52), 2.0),
     "light_blue": ((0.62, 0.72, 0.84), 2.5), "khaki": ((0.66, 0.60, 0.45), 3.0), "beige": ((0.78, 0.71, 0.60), 3.0),
