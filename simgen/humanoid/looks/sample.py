@@ -167,6 +167,7 @@ def _tops(rng, group: str, female: bool, season: str, bright: float) -> tuple[To
                      hoodie=kinds["hoodie"] * 1.4)
     kind = _pick(rng, kinds)
     top = _top(rng, kind, group, female, season, bright)
+    top = dataclasses.replace(top, open_front=False)  # nothing under the inner layer but skin
     outer = None
     p_outer = {"warm": 0.06, "mild": 0.4, "cold": 0.85}[season]
     if kind not in ("tank",) and rng.random() < p_outer:
