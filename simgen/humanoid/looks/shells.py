@@ -127,3 +127,78 @@ def hood_shell(mesh: BodyMesh, top: Top) -> Accessory:
     rgb = np.asarray(top.fabric.rgb) * 0.92
     return Accessory(name="hood", vertices=v2, faces=f2, rgb=tuple(float(c) for c in rgb), texture=None, uv=None,
                      skin=("neck", "upper_back", "chest"))
+
+
+TROUSER_FIT = {"trousers": (0.016, True), "chinos": (0.013, True), "jeans": (0.007, False),
+               "joggers": (0.014, False), "shorts": (0.02, False)}  # (ease at full width in m, straight leg)
+
+
+def trouser_legs(mesh: BodyMesh, bottom, rows: int = 12, cols: int = 16) -> list[Accessory]:
+    """Loose trouser or shorts legs: per leg a tube from the crotch to the hem around the leg's hull sections,
+    flush at the top, eased below it, hanging straight from the knee for straight-leg fits, cuffed for joggers."""
+    fit = TROUSER_FIT.get(bottom.kind)
+    if fit is None:
+        return []
+    ease, straight = fit
+    lm = mesh.landmarks
+    s = mesh.height / 1.75
+    zh = 0.5 * float(lm["left_hip"][2] + lm["right_hip"][2])
+    za = 0.5 * float(lm["left_ankle"][2] + lm["right_ankle"][2])
+    zk = 0.5 * float(lm["left_knee"][2] + lm["right_knee"][2])
+    z_top = zh - 0.08 * s
+    z_bot = max(zh - bottom.length * (zh - za), za + 0.004 * s)
+    if z_top - z_bot < 0.08 * s:
+        return []
+    fab = bottom.fabric
+    out = []
+    for side in ("left", "right"):
+        p = mesh.vertices[mesh.region_mask(f"{side}_thigh", f"{side}_shin")].astype(np.float64)
+        zs = np.linspace(z_top, z_bot, rows)
+        ang = np.linspace(-np.pi, np.pi, cols + 1)
+        R = np.zeros((rows, cols + 1))
+        C = np.zeros((rows, 2))
+        dz = 0.5 * (z_top - z_bot) / (rows - 1) + 0.008
+        for i, z in enumerate(zs):
+            m = np.abs(p[:, 2] - z) < dz
+            if m.sum() < 6:
+                R[i], C[i] = R[i - 1], C[i - 1]
+                continue
+            C[i] = p[m, :2].mean(0)
+            t = (z_top - z) / (z_top - z_bot)
+            R[i] = hull_radii(p[m, :2], C[i], ang) + 0.002 * s + ease * s * min(t / 0.25, 1.0)
+            if bottom.kind == "shorts":
+                R[i] += 0.012 * s * t
+        ref = max(int(0.3 * rows), 1)  # the top is no wider than the thigh below it (the hips poke through flush)
+        R[:ref] = np.minimum(R[:ref], R[ref][None, :])
+        if straight:  # below the knee the leg hangs straight from its widest point there
+            below = zs < zk
+            if below.any():
+                k0 = int(np.argmax(below))
+                r_knee = R[k0].mean()
+                R[below] = np.maximum(R[below], 0.92 * r_knee)
+        if bottom.kind == "joggers":  # gathered cuff
+            R[-2:] = np.minimum(R[-2:], R[-3] * 0.8)
+        R = cv2.GaussianBlur(R.astype(np.float32), (0, 0), 0.7).astype(np.float64)
+        X = C[:, :1] + R * np.cos(ang)
+        Y = C[:, 1:] + R * np.sin(ang)
+        Z = np.broadcast_to(zs[:, None], R.shape)
+        v = np.stack([X, Y, Z], -1).reshape(-1, 3)
+        f = grid_faces(rows, cols + 1)
+        cen = v[f].mean(1)
+        row_c = C[(f[:, 0] // (cols + 1)).clip(0, rows - 1)]
+        n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+        f = np.where(((n[:, :2] * (cen[:, :2] - row_c)).sum(1) >= 0)[:, None], f, f[:, ::-1]).astype(np.int32)
+        circ = float(2 * np.pi * R.mean())
+        tex = fabric_image(fab, circ, z_top, z_top - z_bot, size=96)
+        stitch = np.array([200, 150, 70], np.uint8) if fab.weave == "denim" else None
+        for u in (0.25, 0.75):  # inseam and outseam
+            c = int(u * tex.shape[1])
+            tex[:, c - 1:c + 1] = (tex[:, c - 1:c + 1] * 0.8).astype(np.uint8)
+            if stitch is not None:
+                tex[:, c + 1] = stitch
+        tex[-3:] = (tex[-3:] * 0.85).astype(np.uint8)
+        uv = np.stack([np.tile(np.linspace(0, 1, cols + 1), rows), np.repeat(np.linspace(1, 0, rows), cols + 1)],
+                      1).astype(np.float32)
+        out.append(Accessory(name=f"trouser_{side}", vertices=v.astype(np.float32), faces=f, rgb=tuple(fab.rgb),
+                             texture=tex, uv=uv, skin=(f"{side}_thigh", f"{side}_shin")))
+    return out

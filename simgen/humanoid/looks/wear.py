@@ -8,7 +8,7 @@ from simgen.humanoid.looks.hair import Head, hair_parts
 from simgen.humanoid.looks.headwear import glasses_parts, headwear_parts
 from simgen.humanoid.looks.look import Look
 from simgen.humanoid.looks.mesh import BodyMesh
-from simgen.humanoid.looks.shells import collar_shell, hood_shell, skirt_shell
+from simgen.humanoid.looks.shells import collar_shell, hood_shell, skirt_shell, trouser_legs
 from simgen.humanoid.looks.shoes import shoe_parts
 
 HATS = ("cap", "cap_back", "beanie", "hat", "sunhat", "headscarf")
@@ -49,6 +49,7 @@ def _garment_parts(look: Look, mesh: BodyMesh) -> list[Accessory]:
     hooded = outer if outer is not None and outer.neckline == "hood" else top if top.neckline == "hood" else None
     if hooded is not None:
         out.append(hood_shell(mesh, hooded))
+    out += trouser_legs(mesh, look.bottom)
     if look.bottom.kind == "skirt":
         z_top = zh + look.bottom.rise * s
         z_bot = zh - look.bottom.length * (zh - za)
