@@ -116,3 +116,18 @@ def test_shoes_enclose_the_toes_and_skirts_flare(adult_mesh):
     hips = m.vertices[m.region_mask("pelvis", "left_thigh", "right_thigh", "left_shin", "right_shin")]
     hem = skirt[skirt[:, 2] < skirt[:, 2].min() + 0.01]
     assert np.ptp(hem[:, 1]) > np.ptp(hips[np.abs(hips[:, 2] - hem[:, 2].mean()) < 0.03][:, 1])
+
+
+def test_trousers_hang_loose_around_each_leg(adult_mesh):
+    m = adult_mesh
+    look = sample_look(3)
+    look = dataclasses.replace(look, bottom=dataclasses.replace(look.bottom, kind="trousers", length=1.0))
+    legs = {a.name: a for a in accessories(look, m) if a.name.startswith("trouser_")}
+    assert set(legs) == {"trouser_left", "trouser_right"}
+    zk = m.landmarks["left_knee"][2]
+    for side, sign in (("left", 1), ("right", -1)):
+        tube = legs[f"trouser_{side}"].vertices
+        leg = m.vertices[m.region_mask(f"{side}_shin", f"{side}_thigh")]
+        assert np.sign(tube[:, 1].mean()) == sign
+        near = lambda p: p[np.abs(p[:, 2] - (zk - 0.15)) < 0.02]  # noqa: E731
+        assert np.ptp(near(tube)[:, 0]) > np.ptp(near(leg)[:, 0]) + 0.015  # wider than the calf
