@@ -4,6 +4,8 @@ first_s        the first paint of the process (builds the shared UV raster of th
 new_body_s     a paint on a body not seen before (per-body texel fields + painting): the per-person cost
 same_body_s    repainting another look on a body already seen (fields cached)
 accessories_s  accessories(look, mesh) per body
+Each figure is wall time; the *_cpu_s twins are the process's CPU time over the same calls (the one-core cost,
+less sensitive to other jobs on a shared machine).
 Bodies are Anny rest-pose bodies from the dev stand-in (tools/anny_standin.py); building them is not timed.
 
 Usage: PYTHONPATH=. python bench/looks_paint.py [--bodies 4] [--size 1024]
@@ -41,25 +43,24 @@ def main() -> None:
                              weight=float(rng.uniform(0.2, 0.8)), height=float(rng.uniform(0.2, 0.8)))
               for _ in range(a.bodies + 1)]
     looks = [sample_look(s) for s in range(3 * a.bodies + 3)]
-    t = time.perf_counter()
-    paint_texture(looks[0], bodies[0], a.size)
-    first = time.perf_counter() - t
+    def timed(fn, *args) -> tuple[float, float]:
+        w, c = time.perf_counter(), time.process_time()
+        fn(*args)
+        return time.perf_counter() - w, time.process_time() - c
+
+    first = timed(paint_texture, looks[0], bodies[0], a.size)
     new, same, acc = [], [], []
     for i, body in enumerate(bodies[1:]):
-        t = time.perf_counter()
-        paint_texture(looks[3 * i + 1], body, a.size)
-        new.append(time.perf_counter() - t)
-        t = time.perf_counter()
-        paint_texture(looks[3 * i + 2], body, a.size)
-        same.append(time.perf_counter() - t)
-        t = time.perf_counter()
-        accessories(looks[3 * i + 3], body)
-        acc.append(time.perf_counter() - t)
-    print(json.dumps({"bench": "looks_paint", "size": a.size, "bodies": a.bodies, "first_s": round(first, 3),
-                      "new_body_s": round(float(np.median(new)), 3), "new_body_max_s": round(max(new), 3),
-                      "same_body_s": round(float(np.median(same)), 3),
-                      "accessories_s": round(float(np.median(acc)), 3), "cpu": platform.processor() or
-                      platform.machine(), "load_avg_1m": round(os.getloadavg()[0], 2)}))
+        new.append(timed(paint_texture, looks[3 * i + 1], body, a.size))
+        same.append(timed(paint_texture, looks[3 * i + 2], body, a.size))
+        acc.append(timed(accessories, looks[3 * i + 3], body))
+    out = {"bench": "looks_paint", "size": a.size, "bodies": a.bodies}
+    for name, xs in (("first", [first]), ("new_body", new), ("same_body", same), ("accessories", acc)):
+        out[f"{name}_s"] = round(float(np.median([x[0] for x in xs])), 3)
+        out[f"{name}_cpu_s"] = round(float(np.median([x[1] for x in xs])), 3)
+    out["new_body_max_s"] = round(max(x[0] for x in new), 3)
+    out.update(cpu=platform.processor() or platform.machine(), load_avg_1m=round(os.getloadavg()[0], 2))
+    print(json.dumps(out))
 
 
 if __name__ == "__main__":

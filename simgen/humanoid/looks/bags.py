@@ -10,7 +10,8 @@ import numpy as np
 from simgen.humanoid.looks.accessory import Accessory
 from simgen.humanoid.looks.look import Bag
 from simgen.humanoid.looks.mesh import BodyMesh
-from simgen.humanoid.looks.shapes import blob, nearest_surface, ribbon, tube, vertex_normals
+from simgen.humanoid.looks.shapes import blob, nearest_surface, ribbon, tube
+from simgen.humanoid.looks.uvraster import mesh_normals
 
 TORSO_SKIN = ("chest", "upper_back", "belly", "lower_back")
 
@@ -32,7 +33,7 @@ def _smooth_path(ctrl: np.ndarray, n: int) -> np.ndarray:
 class _Torso:
     def __init__(self, mesh: BodyMesh):
         sel = mesh.region_mask("chest", "upper_back", "belly", "lower_back", "neck", "pelvis")
-        n = vertex_normals(mesh.vertices, mesh.faces)
+        n = mesh_normals(mesh)
         self.v = mesh.vertices[sel].astype(np.float64)
         self.n = n[sel].astype(np.float64)
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from simgen.humanoid.looks.mesh import REGION_INDEX, BodyMesh
-from simgen.humanoid.looks.uvraster import TexelGeometry, texel_geometry, vertex_normals
+from simgen.humanoid.looks.uvraster import TexelGeometry, mesh_normals, texel_geometry
 
 _R = REGION_INDEX
 ARM_REGIONS = {s: (_R[f"{s}_upper_arm"], _R[f"{s}_forearm"], _R[f"{s}_hand"]) for s in ("left", "right")}
@@ -167,9 +167,9 @@ def _eyes(mesh: BodyMesh) -> dict[str, tuple[np.ndarray, float]]:
 
 def _texel_metres(mesh: BodyMesh, size: int) -> float:
     """Median edge of a texel on the body surface (m)."""
-    v, f = mesh.vertices.astype(np.float64), mesh.faces
+    v, f = mesh.vertices.astype(np.float64), mesh.faces[::7]  # a sample of the triangles is plenty
     a3 = np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
-    t = mesh.uv.astype(np.float64)[mesh.face_uv] * size
+    t = mesh.uv.astype(np.float64)[mesh.face_uv[::7]] * size
     d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
     a2 = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
     ok = a2 > 1e-9
@@ -202,7 +202,7 @@ def _concavity(mesh: BodyMesh) -> np.ndarray:
         return np.stack([np.bincount(e[:, 0], weights=x[e[:, 1], k], minlength=nv) for k in range(x.shape[1])],
                         1) / deg[:, None]
 
-    n = vertex_normals(mesh.vertices, f).astype(np.float64)
+    n = mesh_normals(mesh).astype(np.float64)
     lap = smooth(v) - v
     elen = np.sqrt(np.bincount(e[:, 0], weights=((v[e[:, 0]] - v[e[:, 1]]) ** 2).sum(1), minlength=nv) / deg)
     c = (lap * n).sum(1) / elen.clip(1e-5)

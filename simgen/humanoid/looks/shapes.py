@@ -7,6 +7,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from simgen.humanoid.looks.uvraster import vertex_normals
+
 
 def grid_faces(rows: int, cols: int, wrap: bool = False) -> np.ndarray:
     """Triangles of a rows x cols vertex grid (row-major); wrap joins the last column to the first."""
@@ -35,15 +37,6 @@ def double_sided(vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray | 
     v2 = np.concatenate([vertices, vertices - normals * thickness])
     f2 = np.concatenate([faces, faces[:, ::-1] + len(vertices)])
     return v2.astype(np.float32), f2.astype(np.int32), (None if uv is None else np.concatenate([uv, uv]))
-
-
-def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    v = vertices.astype(np.float64)
-    fn = np.cross(v[faces[:, 1]] - v[faces[:, 0]], v[faces[:, 2]] - v[faces[:, 0]])
-    n = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(n, faces[:, k], fn)
-    return (n / np.linalg.norm(n, axis=1, keepdims=True).clip(1e-12)).astype(np.float32)
 
 
 def tube(path: np.ndarray, radii: np.ndarray, sides: int = 8, up: np.ndarray | None = None,

@@ -93,9 +93,8 @@ def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """(V, 3) unit area-weighted vertex normals."""
     v = vertices.astype(np.float64)
     fn = np.cross(v[faces[:, 1]] - v[faces[:, 0]], v[faces[:, 2]] - v[faces[:, 0]])
-    n = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(n, faces[:, k], fn)
+    idx = faces.ravel()
+    n = np.stack([np.bincount(idx, weights=np.repeat(fn[:, k], 3), minlength=len(v)) for k in range(3)], 1)
     return (n / np.linalg.norm(n, axis=1, keepdims=True).clip(1e-12)).astype(np.float32)
 
 
@@ -117,7 +116,7 @@ def texel_geometry(mesh: BodyMesh, size: int) -> TexelGeometry:
     w = [r.bary[:, k : k + 1] for k in range(3)]
     v = mesh.vertices
     pos = v[corners[:, 0]] * w[0] + v[corners[:, 1]] * w[1] + v[corners[:, 2]] * w[2]
-    nv = _normals(mesh)
+    nv = mesh_normals(mesh)
     n = nv[corners[:, 0]] * w[0] + nv[corners[:, 1]] * w[1] + nv[corners[:, 2]] * w[2]
     n /= np.sqrt((n * n).sum(1, keepdims=True)).clip(1e-6)
     vert = np.take_along_axis(corners, r.bary.argmax(1)[:, None], 1)[:, 0]
@@ -126,5 +125,5 @@ def texel_geometry(mesh: BodyMesh, size: int) -> TexelGeometry:
 
 
 @functools.lru_cache(maxsize=8)
-def _normals(mesh: BodyMesh) -> np.ndarray:  # BodyMesh hashes by identity
+def mesh_normals(mesh: BodyMesh) -> np.ndarray:  # BodyMesh hashes by identity
     return vertex_normals(mesh.vertices, mesh.faces)
