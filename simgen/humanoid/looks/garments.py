@@ -114,7 +114,7 @@ def paint_top(col: np.ndarray, c: Ctx, top: Top, look: Look, inner_visible: bool
         idx = idx[~opening]
     fab = top.fabric
     col[idx] = fabric_colour(fab, F.pu[idx], F.pv[idx], c.noise, idx, c.tm)
-    ys, zs, xs = c.y[idx], c.z[idx], c.x[idx]
+    ys, zs = c.y[idx], c.z[idx]
     front = c.front[idx]
     on_arm = np.isin(F.region[idx], ARMS)
     on_body = ~on_arm
@@ -164,8 +164,6 @@ def paint_top(col: np.ndarray, c: Ctx, top: Top, look: Look, inner_visible: bool
         btn = (d < 0.0055 * s) & (k >= 0)
         bcol = trim if top.kind not in ("shirt", "blouse") else np.array([0.9, 0.9, 0.86], np.float32)
         _blend(col, idx[plk][btn], bcol * 0.9, 0.95)
-    elif top.closure == "buttons" and top.open_front:
-        pass
     elif top.closure == "zipper" and not top.open_front:
         z_m = centre & (np.abs(ys) < 0.004 * s)
         _blend(col, idx[z_m], METAL * 0.5 if top.kind != "hoodie" else trim * 0.8, 0.9)
@@ -195,7 +193,6 @@ def paint_top(col: np.ndarray, c: Ctx, top: Top, look: Look, inner_visible: bool
         fold = np.sin(zs[wa] * 2 * np.pi / 0.03 + 3 * c.noise("mid", idx[wa]))
         col[idx[wa]] *= (1 + 0.04 * fold)[:, None]
     _shadow_below(col, c, idx, hz, top.sleeve)
-    del xs
     return idx
 
 
@@ -314,7 +311,8 @@ def bottom_mask(c: Ctx, b: Bottom) -> np.ndarray:
     return np.concatenate(parts)
 
 
-def paint_bottom(col: np.ndarray, c: Ctx, b: Bottom, look: Look, top_tucked: bool) -> np.ndarray:
+def paint_bottom(col: np.ndarray, c: Ctx, b: Bottom) -> np.ndarray:
+    """Paint legwear; returns the covered texels."""
     F, s = c.F, c.s
     idx = bottom_mask(c, b)
     if len(idx) == 0:
@@ -350,9 +348,7 @@ def paint_bottom(col: np.ndarray, c: Ctx, b: Bottom, look: Look, top_tucked: boo
     elif b.kind in ("jeans", "trousers", "chinos", "shorts"):
         loops = wb & np.any([_line(F.ang[idx], a, 0.012) for a in (-2.6, -1.2, -0.55, 0.55, 1.2, 2.6)], axis=0)
         col[idx[loops]] *= 0.85
-    if b.kind in ("joggers", "leggings") or b.kind == "skirt" and fab.weave != "denim":
-        pass
-    else:
+    if not (b.kind in ("joggers", "leggings") or b.kind == "skirt" and fab.weave != "denim"):
         # Fly on the front, front pockets, back pockets or welts.
         fly = front & _line(ys, 0.022 * s, 0.0018) & (zs > zw - 0.14 * s) & (zs < zw - 0.035 * s)
         _blend(col, idx[fly], stitch, 0.8)
@@ -406,7 +402,6 @@ def paint_bottom(col: np.ndarray, c: Ctx, b: Bottom, look: Look, top_tucked: boo
             env = np.exp(-((lt[m] - t0) / w) ** 2)
             fold = np.sin(zs[m] * 2 * np.pi / 0.03 + 3 * c.noise("mid", idx[m]) + la[m])
             col[idx[m]] *= (1 + amp * env * fold)[:, None]
-    del top_tucked
     return idx
 
 
@@ -450,7 +445,7 @@ def paint_shoes(col: np.ndarray, c: Ctx, sh: Shoes, look: Look) -> None:
     accent = np.asarray(sh.accent_rgb, np.float32)
     hs = {"sneakers": 0.024, "runners": 0.03, "boots": 0.028, "dress": 0.014, "flats": 0.01, "sandals": 0.016,
           "heels": 0.012}[sh.kind] * s
-    for side, sgn in (("left", 1), ("right", -1)):
+    for side in ("left", "right"):
         foot_r, shin_r = LEG_REGIONS[side][2], LEG_REGIONS[side][1]
         idx = np.flatnonzero(F.where(foot_r, shin_r) & (c.z < c.za + max(sh.shaft, 0.03) * s + 0.02))
         if len(idx) == 0:
@@ -508,4 +503,3 @@ def paint_shoes(col: np.ndarray, c: Ctx, sh: Shoes, look: Look) -> None:
         col[ci[zc_ < 0.004]] *= 0.6
         if sh.kind == "heels":  # a darker heel under the back of the foot
             col[ci[(fxc < -0.1) & (zc_ < 0.03 * s)]] = upper * 0.5
-        del sgn

@@ -35,9 +35,9 @@ def paint_colours(look: Look, mesh: BodyMesh, work: int) -> tuple[np.ndarray, ob
     paint_socks(col, c, look.socks)
     if look.top.tucked:
         paint_top(col, c, look.top, look)
-        paint_bottom(col, c, look.bottom, look, True)
+        paint_bottom(col, c, look.bottom)
     else:
-        paint_bottom(col, c, look.bottom, look, False)
+        paint_bottom(col, c, look.bottom)
         paint_top(col, c, look.top, look)
     if look.outer is not None:
         paint_top(col, c, look.outer, look)

@@ -53,8 +53,6 @@ def skirt_shell(mesh: BodyMesh, fab: Fabric, z_top: float, z_bot: float, flare: 
     circ = float(2 * np.pi * R.mean())
     uv = np.stack([np.tile(np.linspace(0, 1, cols + 1), rows), np.repeat(np.linspace(1, 0, rows), cols + 1)], 1)
     tex = fabric_image(fab, circ, z_top, z_top - z_bot)
-    hem = (Z.ravel() < z_bot + 0.012 * s)
-    del hem
     v2, f2, uv2 = double_sided(v.astype(np.float32), f, thickness=0.003 * s, uv=uv.astype(np.float32))
     return Accessory(name=name, vertices=v2, faces=f2, rgb=tuple(fab.rgb), texture=tex, uv=uv2, skin=LEG_SKIN)
 

@@ -68,13 +68,10 @@ def test_skin_spans_the_human_range_and_hair_follows_it():
     dark = [x for x, v in zip(looks, lum, strict=True) if v < 0.35]
     light = [x for x, v in zip(looks, lum, strict=True) if v > 0.7]
     assert len(dark) > 80 and len(light) > 80
-    blond = {"blonde", "platinum", "dark_blonde"}
-
     def is_blond(x):
         return np.mean(x.hair.rgb) > 0.45 and x.hair.rgb[2] < 0.6 * x.hair.rgb[0] + 0.05
 
-    assert sum(map(is_blond, light)) > 5 * max(sum(map(is_blond, dark)), 1) or sum(map(is_blond, dark)) == 0
-    del blond
+    assert sum(map(is_blond, light)) > 5 * max(sum(map(is_blond, dark)), 1)
 
 
 def test_age_shapes_the_outfit():
