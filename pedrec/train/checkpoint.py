@@ -1,7 +1,8 @@
 """Training checkpoints: the model file of :mod:`pedrec.nn.checkpoint` plus the full training state.
 
 ``extra`` holds the optimizer, the 1cycle scheduler, the loss (its learnable sigmas), the AMP grad scaler,
-every RNG state (torch CPU/CUDA, numpy, Python), the resolved config, the next epoch and the metric history:
+every RNG state (torch CPU/CUDA, numpy, Python), the resolved config, the next epoch, the metric history and the
+precision choice with its measured figures:
 all plain containers and tensors, so ``torch.load(weights_only=True)`` reads it back.
 """
 
@@ -56,6 +57,7 @@ def save_train_state(
     config: dict,
     history: list[dict],
     scaler: Any = None,
+    precision: dict | None = None,
 ) -> Path:
     """Write a resumable checkpoint atomically; `epoch` is the next epoch to train."""
     extra = {
@@ -69,6 +71,7 @@ def save_train_state(
         "rng": rng_state(),
         "config": config,
         "history": history,
+        "precision": precision,  # pedrec.train.precision.PrecisionChoice.as_dict(): the choice and its figures
     }
     return model_checkpoint.save(path, model, model_config, extra)
 

@@ -168,8 +168,10 @@ class TrainConfig:
     seed: int = 0
     out: str = "runs/run"
     device: str = "auto"  # auto | cpu | cuda | cuda:N
-    precision: Literal["fp32", "bf16", "amp"] = "bf16"
-    channels_last: bool = True
+    # auto: AMP on CUDA; on a CPU bf16 where it computes bf16 natively and measured faster, else fp32
+    # (pedrec.train.precision). channels_last auto: kept only where measured faster (always on CUDA).
+    precision: Literal["auto", "fp32", "bf16", "amp"] = "auto"
+    channels_last: bool | Literal["auto"] = "auto"
     threads: int = field(default=0, metadata={"min": 0})  # torch intra-op threads; 0 = leave torch's default
     orientation_frame: Literal["camera", "allocentric"] = "camera"
     init_checkpoint: str = ""  # start from these weights (e.g. the previous stage's last.pt)

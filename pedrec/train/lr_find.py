@@ -97,7 +97,7 @@ def lr_find(cfg: TrainConfig, out_dir: str | Path | None = None, log: Callable[[
                 lr = float(lrs[step])
                 for g in opt.param_groups:
                     g["lr"] = 0.0 if plan.frozen and g["name"].startswith("backbone") else lr
-                batch = mask_tasks(to_device(batch, trainer.device, cfg.channels_last), plan.tasks)
+                batch = mask_tasks(to_device(batch, trainer.device, trainer.channels_last), plan.tasks)
                 total, _ = module(batch["image"], {k: batch[k] for k in BATCH_SHAPES}, trainer.autocast)
                 opt.zero_grad(set_to_none=True)
                 total.backward()

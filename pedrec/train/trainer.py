@@ -30,7 +30,9 @@ from pedrec.train import distributed as dist_utils
 from pedrec.train.checkpoint import read_train_state, save_train_state, set_rng_state
 from pedrec.train.config import TrainConfig
 from pedrec.train.data import TrainData, build_train_data, build_val_loader, mask_tasks
+from pedrec.train.eta import RunClock, format_duration
 from pedrec.train.optim import OneCycle, build_optimizer, set_backbone_frozen, set_train_mode
+from pedrec.train.precision import PrecisionChoice, choose_precision
 from pedrec.train.protocol import atomic_write_text, render_protocol
 from pedrec.train.schedule import EpochPlan, epoch_plans
 
@@ -91,7 +93,9 @@ class Trainer:
         self.device = resolve_device(cfg.device, self.dist.local_rank)
         if self.device.type == "cuda":
             torch.cuda.set_device(self.device)
-        self.autocast = autocast_factory(cfg.precision, self.device)
+        self.precision = self._choose_precision()
+        self.channels_last = self.precision.channels_last
+        self.autocast = autocast_factory(self.precision.precision, self.device)
         torch.manual_seed(cfg.seed)  # identical initial weights on every rank
         self.model_config = cfg.model.model_config()
         self.model = build_model(self.model_config)
@@ -102,13 +106,14 @@ class Trainer:
             except RuntimeError as exc:
                 raise ValueError(f"init_checkpoint {cfg.init_checkpoint}: weights do not fit: {exc}") from None
         self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
-        mf = torch.channels_last if cfg.channels_last else torch.contiguous_format
+        mf = torch.channels_last if self.channels_last else torch.contiguous_format
         self.model.to(self.device, memory_format=mf)
         self.loss.to(self.device)
         self.module = TrainModule(self.model, self.loss)
         o = cfg.optim
         self.optimizer = build_optimizer(self.model, self.loss.parameters(), o.weight_decay, o.betas, o.eps)
-        self.scaler = torch.amp.GradScaler("cuda") if cfg.precision == "amp" and self.device.type == "cuda" else None
+        amp = self.precision.precision == "amp" and self.device.type == "cuda"
+        self.scaler = torch.amp.GradScaler("cuda") if amp else None
         pin = self.device.type == "cuda"
         size = self.model_config.input_size
         self.train_data: TrainData = build_train_data(cfg.data, size, cfg.augment, cfg.seed, cfg.orientation_frame,
@@ -124,12 +129,29 @@ class Trainer:
         self._phase_key: tuple | None = None
         self._ddp: nn.Module | None = None
         self._tb = None
+        self._clock: RunClock | None = None
         self.global_step = 0
         if resume:
             self._resume()
         elif self.dist.is_main:
             self.out.mkdir(parents=True, exist_ok=True)
             atomic_write_text(self.out / "config.yaml", dump_yaml(cfg))
+
+    def _choose_precision(self) -> PrecisionChoice:
+        """Resolve precision/channels_last (pedrec.train.precision); under DDP rank 0 decides for all ranks."""
+        cfg, choice = self.cfg, None
+        if self.dist.is_main:
+            size = (cfg.model.input_height, cfg.model.input_width)
+            choice = choose_precision(cfg.precision, cfg.channels_last, self.device, cfg.model.backbone, size)
+            self.log(f"{choice.summary()}; probe: {choice.figures()}")
+        if self.dist.enabled:
+            import torch.distributed as dist
+
+            box = [choice.as_dict() if choice is not None else None]
+            dist.broadcast_object_list(box, src=0)
+            choice = PrecisionChoice(**box[0])
+        assert choice is not None
+        return choice
 
     # --- state ------------------------------------------------------------------------------------
     def _resume(self) -> None:
@@ -159,7 +181,8 @@ class Trainer:
         if not self.dist.is_main:
             return
         kw = dict(epoch=next_epoch, optimizer=self.optimizer, scheduler=self.scheduler, loss=self.loss,
-                  config=to_dict(self.cfg), history=self.history, scaler=self.scaler)
+                  config=to_dict(self.cfg), history=self.history, scaler=self.scaler,
+                  precision=self.precision.as_dict())
         save_train_state(self.out / "last.pt", self.model, self.model_config, **kw)
         if self.cfg.keep_epoch_checkpoints:
             save_train_state(self.out / f"epoch_{next_epoch - 1:03d}.pt", self.model, self.model_config, **kw)
@@ -196,7 +219,7 @@ class Trainer:
         for i, batch in enumerate(self.train_data.loader):
             if i >= self.steps_per_epoch:
                 break
-            batch = mask_tasks(to_device(batch, self.device, self.cfg.channels_last), plan.tasks)
+            batch = mask_tasks(to_device(batch, self.device, self.channels_last), plan.tasks)
             targets = {k: batch[k] for k in BATCH_SHAPES}
             total, logs = self._ddp(batch["image"], targets, self.autocast)
             self.optimizer.zero_grad(set_to_none=True)
@@ -214,6 +237,8 @@ class Trainer:
                 self.optimizer.step()
             self.scheduler.step()
             self.global_step += 1
+            if self._clock is not None and (line := self._clock.step()):
+                self.log(line)
             for k, v in logs.items():
                 sums[k] = sums.get(k, 0.0) + v
                 counts[k] = counts.get(k, 0) + 1
@@ -222,6 +247,8 @@ class Trainer:
                     self._tb.add_scalar(f"train/{k}", v, self.global_step)
                 for g in self.optimizer.param_groups:
                     self._tb.add_scalar(f"lr/{g['name']}", g["lr"], self.global_step)
+        if self._clock is not None and (line := self._clock.pending()):
+            self.log(line)
         keys = dist_utils_keys(sums, self.dist)
         flat = {f"s/{k}": sums.get(k, 0.0) for k in keys} | {f"n/{k}": float(counts.get(k, 0)) for k in keys}
         flat = dist_utils.all_reduce_mean(flat, self.dist)  # mean of sums / mean of counts = pooled mean
@@ -235,7 +262,7 @@ class Trainer:
         preds: dict[str, list] = {k: [] for k in ("joints_2d", "joints_3d", "visibility", "orientation")}
         labels: dict[str, list] = {}
         for batch in self.val[2]:
-            images = to_device({"image": batch["image"]}, self.device, self.cfg.channels_last)["image"]
+            images = to_device({"image": batch["image"]}, self.device, self.channels_last)["image"]
             with self.autocast():
                 out = self.model(images)
             for k in preds:
@@ -258,6 +285,12 @@ class Trainer:
             from torch.utils.tensorboard import SummaryWriter
 
             self._tb = SummaryWriter(str(self.out / "tensorboard"))
+            self._tb.add_text("run/precision", f"{self.precision.summary()}  \nprobe: {self.precision.figures()}")
+            for k, v in self.precision.measured.items():
+                self._tb.add_scalar(f"precision_probe/{k}_samples_per_s", v, 0)
+        if self.dist.is_main:
+            self._clock = RunClock((len(self.plans) - self.start_epoch) * self.steps_per_epoch,
+                                   self.cfg.data.batch_size * self.dist.world)
         done = 0
         try:
             for plan in self.plans[self.start_epoch:]:
@@ -298,8 +331,16 @@ class Trainer:
                 self._tb.flush()
             brief = {k: v for k, v in record["val"].items() if k.endswith(("body_phi_mae", "mpjpe", "pck0_2"))}
             self.log(f"epoch {plan.epoch} {plan.stage}/{plan.phase}: loss {record['train'].get('total', 0):.4f} "
-                     f"{json.dumps(brief)} ({record['seconds']:.1f}s)")
+                     f"{json.dumps(brief)} ({record['seconds']:.1f}s{self._eta_text(plan)})")
         dist_utils.barrier(self.dist)
+
+    def _eta_text(self, plan: EpochPlan) -> str:
+        """`, ETA h:mm:ss` from the mean epoch time of this call (validation included)."""
+        done = self.history[self.start_epoch:]
+        left = len(self.plans) - plan.epoch - 1
+        if not done or not left:
+            return ""
+        return f", ETA {format_duration(left * sum(h['seconds'] for h in done) / len(done))}"
 
     def write_protocol(self) -> Path:
         cfg = self.cfg
@@ -313,8 +354,9 @@ class Trainer:
         info = {
             "model": f"{cfg.model.backbone}, {cfg.model.input_height}x{cfg.model.input_width}, "
                      f"orientation loss {cfg.model.orientation_loss}",
-            "orientation frame": cfg.orientation_frame, "precision": cfg.precision,
-            "channels_last": cfg.channels_last, "device": str(self.device), "processes": self.dist.world,
+            "orientation frame": cfg.orientation_frame, "precision": self.precision.precision,
+            "channels_last": self.channels_last, "precision choice": self.precision.reason,
+            "precision probe": self.precision.figures(), "device": str(self.device), "processes": self.dist.world,
             "batch size (per process)": cfg.data.batch_size, "samples per epoch": len(td.sampler) * self.dist.world,
             "steps per epoch": self.steps_per_epoch, "seed": cfg.seed, "weight decay": cfg.optim.weight_decay,
             "backbone BN frozen while frozen": cfg.optim.freeze_bn, "init checkpoint": cfg.init_checkpoint or "-",
