@@ -2,28 +2,34 @@
 
 Each figure is the best of --rounds alternating rounds of --iterations steps. Training figures time
 forward + loss + backward (no optimizer step) on one fixed random batch; PedRecNet uses the full PedRecLoss
-with every label on, the bare backbone the mean of its feature map. Prints JSON with
-pedrecnet_train_sps, backbone_train_sps, ratio (= pedrecnet / backbone, training), pedrecnet_infer_sps and
-backbone_infer_sps.
+with every label on, the bare backbone the mean of its feature map. Precision and channels_last default to
+`auto`, chosen as the trainer chooses them (pedrec.train.precision). Prints one JSON line with
+pedrecnet_train_sps, backbone_train_sps, ratio (= pedrecnet / backbone, training), pedrecnet_infer_sps,
+backbone_infer_sps and `env` (CPU, capability, precision, threads, torch, GPU). The defaults take well under a
+minute on 2 CPU cores; the second command is the paper's model:
 
-    .venv/bin/python bench/model_speed.py --backbone resnet18 --batch 8 --size 128x96 --iterations 5 --bf16
+    .venv/bin/python bench/model_speed.py
+    .venv/bin/python bench/model_speed.py --backbone resnet50 --size 256x192 --iterations 5 --rounds 3 --threads 2
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import platform
 import time
 from collections.abc import Callable
 
 import torch
 
+from pedrec.machine import environment_facts
 from pedrec.nn.backbones import build_backbone
 from pedrec.nn.config import ModelConfig
 from pedrec.nn.losses import PedRecLoss
 from pedrec.nn.model import PedRecNet, count_parameters
 from pedrec.skeleton import NUM_JOINTS
+from pedrec.train.precision import choose_precision
+
+LAYOUTS = {"auto": "auto", "on": True, "off": False}
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -70,23 +76,27 @@ def samples_per_s(step: Callable[[], None], batch: int, iterations: int, warmup:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--backbone", default="resnet50")
+    p.add_argument("--backbone", default="resnet18")
     p.add_argument("--batch", type=int, default=8)
-    p.add_argument("--size", type=parse_size, default=(256, 192), help="HxW (multiples of 32), default 256x192")
+    p.add_argument("--size", type=parse_size, default=(128, 96), help="HxW (multiples of 32), default 128x96")
     p.add_argument("--deconv", type=int, default=256, help="deconv channels (256 in the paper)")
-    p.add_argument("--iterations", type=int, default=5)
-    p.add_argument("--warmup", type=int, default=2, help="untimed iterations before the first round")
+    p.add_argument("--iterations", type=int, default=3, help="timed steps per round")
+    p.add_argument("--warmup", type=int, default=1, help="untimed iterations before the first round")
     p.add_argument("--rounds", type=int, default=3, help="alternating timing rounds; the best round counts")
-    p.add_argument("--bf16", action="store_true", help="bf16 autocast")
-    p.add_argument("--no-channels-last", action="store_true", help="keep NCHW (default: channels_last)")
-    p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: leave the default)")
+    p.add_argument("--precision", default="auto", choices=["auto", "fp32", "bf16"],
+                   help="bf16: bf16 autocast; auto: as the trainer chooses (default)")
+    p.add_argument("--channels-last", default="auto", choices=sorted(LAYOUTS), help="memory format (default auto)")
+    p.add_argument("--threads", type=int, default=1,
+                   help="torch CPU threads (0: torch's default); 1 keeps a shared machine from oversubscribing")
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     args = p.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
     device = torch.device(args.device)
     h, w = args.size
-    fmt = torch.contiguous_format if args.no_channels_last else torch.channels_last
+    choice = choose_precision(args.precision, LAYOUTS[args.channels_last], device, args.backbone, (h, w))
+    bf16 = choice.precision == "bf16"
+    fmt = torch.channels_last if choice.channels_last else torch.contiguous_format
     cfg = ModelConfig(backbone=args.backbone, input_height=h, input_width=w, deconv_channels=args.deconv)
     torch.manual_seed(0)
     model = PedRecNet(cfg).to(device, memory_format=fmt).train()
@@ -96,7 +106,7 @@ def main() -> None:
     batch = full_batch(args.batch, device)
 
     def autocast() -> torch.autocast:
-        return torch.autocast(device.type, dtype=torch.bfloat16, enabled=args.bf16)
+        return torch.autocast(device.type, dtype=torch.bfloat16, enabled=bf16)
 
     def train_model() -> None:
         model.zero_grad(set_to_none=True)
@@ -122,11 +132,6 @@ def main() -> None:
         "batch": args.batch,
         "size": f"{h}x{w}",
         "deconv_channels": args.deconv,
-        "bf16": args.bf16,
-        "channels_last": not args.no_channels_last,
-        "device": str(device) if device.type == "cpu" else torch.cuda.get_device_name(device),
-        "threads": torch.get_num_threads(),
-        "cpu": platform.processor() or platform.machine(),
         "iterations": args.iterations,
         "rounds": args.rounds,
         "pedrecnet_params": count_parameters(model),
@@ -151,7 +156,10 @@ def main() -> None:
     result["ratio"] = best["pedrecnet_train_sps"] / best["backbone_train_sps"]
     for key in ("pedrecnet_train_sps", "backbone_train_sps", "ratio", "pedrecnet_infer_sps", "backbone_infer_sps"):
         result[key] = round(float(result[key]), 3)
-    print(json.dumps(result, indent=1))
+    result["precision_choice"] = choice.reason
+    result["precision_probe"] = choice.measured
+    result["env"] = environment_facts(choice.precision, choice.channels_last, str(device))
+    print(json.dumps(result))
 
 
 if __name__ == "__main__":

@@ -6,9 +6,13 @@ softargmax_l1_linear (linear read-out: the reference's setup).
 Each crop shows a two-tone ellipse (warm front half, cool back half) on a noisy background; its image-plane
 direction is the body phi label. Both runs train the same PedRecNet from the same random init on the same
 image stream for the same number of steps, with only the orientation labels on, then report body-phi MAE and
-Acc(22.5)/Acc(45) on held-out crops. Prints JSON.
+Acc(22.5)/Acc(45) on held-out crops. Precision defaults to `auto`, chosen as the trainer chooses it
+(pedrec.train.precision). Prints one JSON line (with `env`: CPU, capability, precision, threads, torch, GPU).
+The defaults (a short run, under a minute on 2 CPU cores) already separate the losses; the second command is
+the longer run of docs/model.md:
 
-    .venv/bin/python bench/orientation_loss.py --steps 150 --batch 32 --size 64
+    .venv/bin/python bench/orientation_loss.py
+    .venv/bin/python bench/orientation_loss.py --steps 120 --batch 32 --eval-every 40 --threads 2
 """
 
 from __future__ import annotations
@@ -19,10 +23,12 @@ import time
 
 import torch
 
+from pedrec.machine import environment_facts
 from pedrec.nn.config import ModelConfig
 from pedrec.nn.losses import PedRecLoss
 from pedrec.nn.model import PedRecNet
 from pedrec.skeleton import NUM_JOINTS
+from pedrec.train.precision import choose_precision
 
 
 def make_crops(n: int, size: int, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
@@ -99,16 +105,18 @@ def train(variant: str, args: argparse.Namespace, val: tuple[torch.Tensor, torch
         orientation_loss=VARIANTS[variant][0],
         orientation_readout=VARIANTS[variant][1],
     )
-    model = PedRecNet(cfg).train().to(memory_format=torch.channels_last)
+    model = PedRecNet(cfg).train()
     loss_fn = PedRecLoss.from_config(cfg, uncertainty=False)
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
+    fmt = torch.channels_last if args.channels_last else torch.contiguous_format
+    model.to(memory_format=fmt)
     gen = torch.Generator().manual_seed(args.seed + 1)
     curve = []
     start = time.perf_counter()
     for step in range(1, args.steps + 1):
         images, phi = make_crops(args.batch, args.size, gen)
         with torch.autocast("cpu", dtype=torch.bfloat16, enabled=args.bf16):
-            out = model(images.to(memory_format=torch.channels_last))
+            out = model(images.contiguous(memory_format=fmt))
         total, _ = loss_fn(out, make_batch(phi))
         opt.zero_grad(set_to_none=True)
         total.backward()
@@ -123,22 +131,28 @@ def main() -> None:
     p.add_argument("--backbone", default="resnet18")
     p.add_argument("--size", type=int, default=64, help="square crop size (multiple of 32)")
     p.add_argument("--deconv", type=int, default=32, help="deconv channels")
-    p.add_argument("--batch", type=int, default=32)
-    p.add_argument("--steps", type=int, default=150)
+    p.add_argument("--batch", type=int, default=16)
+    p.add_argument("--steps", type=int, default=15)
     p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--val", type=int, default=256, help="held-out crops")
-    p.add_argument("--eval-every", type=int, default=50)
+    p.add_argument("--eval-every", type=int, default=15)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--bf16", action="store_true", help="bf16 autocast (fast on CPUs with AMX)")
-    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--precision", default="auto", choices=["auto", "fp32", "bf16"],
+                   help="bf16: bf16 autocast; auto: as the trainer chooses (default)")
+    p.add_argument("--threads", type=int, default=1,
+                   help="torch threads; 1 keeps a shared machine from oversubscribing")
     p.add_argument("--variants", nargs="+", choices=sorted(VARIANTS), default=list(VARIANTS))
     args = p.parse_args()
     torch.set_num_threads(args.threads)
+    choice = choose_precision(args.precision, "auto", "cpu", args.backbone, (args.size, args.size))
+    args.bf16, args.channels_last = choice.precision == "bf16", choice.channels_last
     val = make_crops(args.val, args.size, torch.Generator().manual_seed(12345))
     result = {"settings": {k: v for k, v in vars(args).items()}, "chance_mae_deg": 90.0}
     for name in args.variants:
         result[name] = train(name, args, val)
-    print(json.dumps(result, indent=1))
+    result["precision_choice"] = choice.reason
+    result["env"] = environment_facts(choice.precision, choice.channels_last, "cpu")
+    print(json.dumps(result))
 
 
 if __name__ == "__main__":

@@ -8,8 +8,9 @@ renderer_fps   the same person-frames per second when only drawing the same scen
 ratio          pipeline_fps / renderer_fps (target >= 0.85)
 two_process_speedup   time of 2 shards in one process / time of the same 2 shards in 2 processes (target >= 1.7)
 
-Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 48] [--set k=v ...]
-Prints one JSON object.
+Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 24] [--set k=v ...]
+Prints one JSON line (with `env`: CPU, capability, threads, torch, GPU). The defaults take under a minute on
+2 CPU cores; `--frames 48` (or more) gives steadier figures.
 """
 
 from __future__ import annotations
@@ -18,8 +19,6 @@ import argparse
 import json
 import multiprocessing as mp
 import os
-import platform
-import sys
 import tempfile
 import time
 
@@ -63,13 +62,14 @@ def _shard_job(args) -> float:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenario", default="circle")
-    ap.add_argument("--frames", type=int, default=48, help="frames per episode")
+    ap.add_argument("--frames", type=int, default=24, help="frames per episode")
     ap.add_argument("--episodes", type=int, default=1, help="episodes per shard")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--set", dest="overrides", action="append", default=[])
     args = ap.parse_args(argv)
 
     from pedrec.config import to_dict
+    from pedrec.machine import environment_facts
     from simgen.pipeline import render_shard
     from simgen.scene.scenario import load_scenario
 
@@ -112,11 +112,10 @@ def main(argv: list[str] | None = None) -> int:
         "pipeline_frames_per_s": frames / pipe_t,
         "renderer_frames_per_s": frames / bare_t,
         "two_process_speedup": sequential / parallel,
-        "cpu_count": os.cpu_count(),
-        "machine": platform.processor() or platform.machine(),
-        "python": sys.version.split()[0],
+        "gl_threads_per_process": int(os.environ["LP_NUM_THREADS"]),
+        "env": environment_facts(device="cpu (MuJoCo, EGL)"),
     }
-    print(json.dumps(result, indent=2))
+    print(json.dumps(result))
     return 0
 
 

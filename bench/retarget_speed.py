@@ -2,7 +2,8 @@
 
 The model of the body is built once before timing (retarget_clip caches it per body, as the render pipeline
 would for an actor); each round retargets the same frames again and the best round is reported. Prints JSON with
-frames_per_second, clip, frames, rig, mean_joint_error_mm, model_build_s and the machine's CPU count.
+frames_per_second, clip, frames, rig, mean_joint_error_mm, model_build_s and `env` (CPU, capability, threads, torch,
+GPU) as one JSON line; the defaults take a few seconds.
 
     .venv/bin/python bench/retarget_speed.py --clip builtin:walk --rounds 3
     .venv/bin/python bench/retarget_speed.py --clip ../shared/data/cmu_mocap/mb_friendly/02_01.bvh --every 4
@@ -12,8 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import time
 
 import numpy as np
@@ -29,6 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--iterations", type=int, default=3, help="IK steps per frame after the first")
     args = ap.parse_args(argv)
 
+    from pedrec.machine import environment_facts
     from simgen.humanoid.body import sample_body
     from simgen.retarget import ik, retarget_clip
     from simgen.retarget.clips import load_clip
@@ -58,10 +58,9 @@ def main(argv: list[str] | None = None) -> int:
         "mean_joint_error_mm": traj.report["mean_joint_error_mm"],
         "model_build_s": build,
         "iterations": args.iterations,
-        "cpu_count": os.cpu_count(),
-        "machine": platform.processor() or platform.machine(),
+        "env": environment_facts(device="cpu (MuJoCo)"),
     }
-    print(json.dumps(out, indent=2))
+    print(json.dumps(out))
     return 0
 
 

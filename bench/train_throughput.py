@@ -2,8 +2,11 @@
 
     .venv/bin/python bench/train_throughput.py [--data DIR] [--device cpu|cuda] [--batch 32] ...
 
-Prints one JSON object with `train_sps`, `model_only_sps`, `loader_sps` (samples/s) and the two ratios that
-docs/benchmarks.md targets: train_sps / model_only_sps >= 0.9 and loader_sps >= 2 * model_only_sps.
+Prints one JSON line with `train_sps`, `model_only_sps`, `loader_sps` (samples/s), the two ratios that
+docs/benchmarks.md targets (train_sps / model_only_sps >= 0.9 and loader_sps >= 2 * model_only_sps) and `env`
+(CPU, capability, precision, threads, torch, GPU). Precision and channels_last default to `auto`, chosen as the
+trainer chooses them (pedrec.train.precision). The defaults take well under a minute on 2 CPU cores; raise
+--steps for steadier figures.
 Without --data it writes a small synthetic PedRec dataset (pedrec.dataset.testing, 640x480 frames) to a
 temporary folder, smaller than one epoch, so the timed epochs read from the workers' crop cache (steady state
 of a long run); `loader_cold_sps` is the first epoch (worker start, HDF5 reads, full-image decode).
@@ -13,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import tempfile
 import time
 from pathlib import Path
@@ -32,8 +34,8 @@ def main() -> int:
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--threads", type=int, default=1, help="torch threads (0: torch's default); 1 + 1 worker = 2 cores")
-    p.add_argument("--precision", default="bf16", choices=["fp32", "bf16", "amp"])
-    p.add_argument("--no-channels-last", action="store_true")
+    p.add_argument("--precision", default="auto", choices=["auto", "fp32", "bf16", "amp"])
+    p.add_argument("--channels-last", default="auto", choices=["auto", "on", "off"], help="memory format")
     p.add_argument("--steps", type=int, default=6, help="timed steps per measurement")
     p.add_argument("--warmup", type=int, default=2)
     p.add_argument("--cache-crops", type=int, default=100000, help="data.cache_crops (0: off)")
@@ -41,11 +43,13 @@ def main() -> int:
     if args.threads:
         torch.set_num_threads(args.threads)
 
+    from pedrec.machine import environment_facts
     from pedrec.nn import ModelConfig, PedRecLoss, build_model
     from pedrec.nn.losses import BATCH_SHAPES
     from pedrec.train.config import AugmentSettings, DataConfig, DatasetConfig
     from pedrec.train.data import build_train_data
     from pedrec.train.optim import build_optimizer
+    from pedrec.train.precision import choose_precision
     from pedrec.train.trainer import TrainModule, autocast_factory, to_device
 
     tmp = None
@@ -57,7 +61,9 @@ def main() -> int:
         data_dir = str(make_dataset(Path(tmp.name) / "ds", frames=32, persons_per_frame=3, shards=2, width=640,
                                     height=480, seed=0))
     device = torch.device(args.device)
-    channels_last = not args.no_channels_last
+    layout = {"auto": "auto", "on": True, "off": False}[args.channels_last]
+    choice = choose_precision(args.precision, layout, device, args.backbone, (args.height, args.width))
+    channels_last = choice.channels_last
     n_batches = args.warmup + args.steps
     cfg = DataConfig(train=[DatasetConfig(path=data_dir, name="bench")], epoch_size=n_batches * args.batch,
                      batch_size=args.batch, workers=args.workers, prefetch_factor=8,
@@ -74,8 +80,8 @@ def main() -> int:
     opt = build_optimizer(model, loss.parameters())
     for g in opt.param_groups:
         g["lr"] = 1e-4
-    autocast = autocast_factory(args.precision, device)
-    scaler = torch.amp.GradScaler("cuda") if args.precision == "amp" and device.type == "cuda" else None
+    autocast = autocast_factory(choice.precision, device)
+    scaler = torch.amp.GradScaler("cuda") if choice.precision == "amp" and device.type == "cuda" else None
 
     def sync() -> None:
         if device.type == "cuda":
@@ -133,14 +139,13 @@ def main() -> int:
         "loader_over_model_only": round(loader_sps / model_only_sps, 3),
         "settings": {"backbone": args.backbone, "input": f"{args.height}x{args.width}", "batch": args.batch,
                      "deconv_channels": args.deconv_channels,
-                     "workers": args.workers, "cache_crops": args.cache_crops, "precision": args.precision,
-                     "channels_last": channels_last,
-                     "device": str(device), "threads": torch.get_num_threads(),
-                     "data": args.data or "synthetic 640x480",
-                     "machine": platform.processor() or platform.machine(),
-                     "gpu": torch.cuda.get_device_name(device) if device.type == "cuda" else None},
+                     "workers": args.workers, "cache_crops": args.cache_crops,
+                     "data": args.data or "synthetic 640x480"},
+        "precision_choice": choice.reason,
+        "precision_probe": choice.measured,
+        "env": environment_facts(choice.precision, channels_last, str(device)),
     }
-    print(json.dumps(result, indent=1))
+    print(json.dumps(result))
     if tmp is not None:
         tmp.cleanup()
     return 0

@@ -5,8 +5,8 @@ name: pedrec
 seed: 0
 out: runs/pedrec
 device: auto
-precision: amp            # fp16 autocast + grad scaling on GPU (bf16 autocast when run on a CPU)
-channels_last: true
+precision: auto           # GPU: AMP (fp16 autocast + grad scaling); CPU: bf16 only where native and faster, else fp32
+channels_last: auto       # GPU: on; CPU: kept only where measured faster (docs/training.md, "Precision")
 orientation_frame: camera # the paper's frame; "allocentric" trains relative to the viewing ray
 data:
   train:

@@ -6,8 +6,8 @@ inherit: base.yaml
 name: quick_cpu
 out: runs/quick_cpu
 device: cpu
-precision: bf16           # 2.2x faster than fp32 on these CPUs (AMX), with channels_last
-channels_last: true
+precision: auto           # bf16 only where the CPU has it natively and it measured faster; else fp32
+channels_last: auto       # kept only where it measured faster (docs/training.md, "Precision")
 threads: 1                # + 1 loader worker = the 2 cores; more threads oversubscribe (docs/training.md)
 data:
   train:

@@ -14,6 +14,19 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 SHARED_DIR = (REPO_ROOT / ".." / "shared").resolve()
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _private_precision_cache(tmp_path_factory):
+    """The precision probe's cache (pedrec.train.precision) goes to a temporary folder, not the user's ~/.cache;
+    subprocesses (the bench tests) inherit it."""
+    old = os.environ.get("PEDREC_CACHE_DIR")
+    os.environ["PEDREC_CACHE_DIR"] = str(tmp_path_factory.mktemp("pedrec_cache"))
+    yield
+    if old is None:
+        os.environ.pop("PEDREC_CACHE_DIR", None)
+    else:
+        os.environ["PEDREC_CACHE_DIR"] = old
+
+
 @pytest.fixture(scope="session")
 def shared_dir() -> Path:
     """The ../shared folder with real test data; skips when a user's clone has none."""

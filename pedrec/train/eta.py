@@ -58,7 +58,7 @@ class RunClock:
 
     def _report(self, n: int, seconds: float) -> str:
         self.reported = True
-        per_step = seconds / n
+        per_step = max(seconds, 1e-6) / n
         left = max(0, self.steps_left - self.steps)
         return (f"speed: {self.samples_per_step / per_step:.1f} samples/s ({per_step:.2f} s/step over {n} "
                 f"step{'s' if n != 1 else ''}); ETA for the whole run: {format_duration(left * per_step)} "

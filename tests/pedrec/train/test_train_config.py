@@ -21,6 +21,7 @@ def test_errors_name_file_and_key(tmp_path):
         ({**good, "stages": [{"name": "a", "taks": []}]}, "stages[0].taks"),
         ({**good, "stages": [{"tasks": ["joints_4d"]}]}, "stages[0]"),
         ({**good, "precision": "fp16"}, "precision"),
+        ({**good, "channels_last": "maybe"}, "channels_last"),
         ({"data": {"train": [{"kind": "pedrec"}]}}, "data.train[0]"),
         ({"data": {"train": [{"path": "x", "weight": -1}]}}, "data.train[0].weight"),
         ({**good, "stages": [{"datasets": ["nope"]}]}, "stages[0].datasets"),
@@ -57,7 +58,9 @@ def test_repo_configs_load_and_inherit():
     assert loaded["stage2_3d"].optim == loaded["base"].optim
     q = loaded["quick_cpu"]
     assert (q.model.backbone, q.precision, q.model.orientation_loss, q.channels_last) == (
-        "resnet18", "bf16", "bins_ce", True)
+        "resnet18", "auto", "bins_ce", "auto")
+    for name, c in loaded.items():  # every config chooses per machine (pedrec.train.precision)
+        assert (c.precision, c.channels_last) == ("auto", "auto"), name
     paper = loaded["paper_resnet50"]
     first = paper.stages[0]
     assert (first.cycles, first.frozen_epochs, first.unfrozen_epochs) == (5, 10, 5)
