@@ -28,5 +28,6 @@ def run(args: argparse.Namespace) -> int:
     cfg = load_train_config(args.config, args.overrides)
     if args.epochs is not None and args.epochs < 1:
         raise CliError(f"--epochs must be >= 1, got {args.epochs}")
-    train(cfg, args.out, resume=args.resume, stop_after=args.epochs)
+    # flushed, so the early speed/ETA line shows at once also when the output goes to a log file
+    train(cfg, args.out, resume=args.resume, stop_after=args.epochs, log=lambda line: print(line, flush=True))
     return 0
