@@ -8,7 +8,7 @@ direction is the body phi label. Both runs train the same PedRecNet from the sam
 image stream for the same number of steps, with only the orientation labels on, then report body-phi MAE and
 Acc(22.5)/Acc(45) on held-out crops. Precision defaults to `auto`, chosen as the trainer chooses it
 (pedrec.train.precision). Prints one JSON line (with `env`: CPU, capability, precision, threads, torch, GPU).
-The defaults (a short run, under a minute on 2 CPU cores) already separate the losses; the second command is
+The defaults (12 steps at batch 16, under a minute on 2 CPU cores) already separate the losses; the second command is
 the longer run of docs/model.md:
 
     .venv/bin/python bench/orientation_loss.py
@@ -132,10 +132,10 @@ def main() -> None:
     p.add_argument("--size", type=int, default=64, help="square crop size (multiple of 32)")
     p.add_argument("--deconv", type=int, default=32, help="deconv channels")
     p.add_argument("--batch", type=int, default=16)
-    p.add_argument("--steps", type=int, default=15)
+    p.add_argument("--steps", type=int, default=12)
     p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--val", type=int, default=256, help="held-out crops")
-    p.add_argument("--eval-every", type=int, default=15)
+    p.add_argument("--eval-every", type=int, default=12)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--precision", default="auto", choices=["auto", "fp32", "bf16"],
                    help="bf16: bf16 autocast; auto: as the trainer chooses (default)")

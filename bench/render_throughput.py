@@ -8,7 +8,7 @@ renderer_fps   the same person-frames per second when only drawing the same scen
 ratio          pipeline_fps / renderer_fps (target >= 0.85)
 two_process_speedup   time of 2 shards in one process / time of the same 2 shards in 2 processes (target >= 1.7)
 
-Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 24] [--set k=v ...]
+Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 16] [--set k=v ...]
 Prints one JSON line (with `env`: CPU, capability, threads, torch, GPU). The defaults take under a minute on
 2 CPU cores; `--frames 48` (or more) gives steadier figures.
 """
@@ -62,7 +62,7 @@ def _shard_job(args) -> float:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenario", default="circle")
-    ap.add_argument("--frames", type=int, default=24, help="frames per episode")
+    ap.add_argument("--frames", type=int, default=16, help="frames per episode")
     ap.add_argument("--episodes", type=int, default=1, help="episodes per shard")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--set", dest="overrides", action="append", default=[])

@@ -1,4 +1,9 @@
-# A small model on a freshly rendered simgen dataset, <= 10 minutes on 2 CPU cores:
+# A small model on a freshly rendered simgen dataset, on 2 CPU cores (8 epochs of 2048 samples). Measured training
+# time per CPU kind (`pedrec train` prints its speed and ETA within its first minute):
+#   Intel with AMX (bf16 chosen, ~40 samples/s): 8 min 0 s (2026-12-12, cores shared, 72 % CPU)
+#   AMD EPYC, AVX2 only (fp32 chosen): 23 min 40 s from a clean clone while other jobs shared the cores (load 3-5,
+#     66 % CPU; the ETA line at its start said 13 min 18 s at 20.2 samples/s, validation not included)
+# Each render below takes ~14 s.
 #   simgen render --scenario circle --seed 0      (-> out/circle-seed0, training)
 #   simgen render --scenario circle --seed 1      (-> out/circle-seed1, validation)
 #   pedrec train --config configs/quick_cpu.yaml [--set data.train.0.path=DIR]

@@ -1,5 +1,7 @@
 # The sim-to-sim experiment (experiments/sim_to_sim.sh): train on SIM-ROM + SIM-Circle renders, validate on a
 # SIM-C01-style street set rendered with other seeds, bodies, appearances and clips. CPU, 2 cores.
+# 20 epochs of 4096 samples; from the training speeds measured with quick_cpu.yaml's model: about 30 min on an Intel
+# CPU with AMX (bf16, ~46 samples/s), about 70 min on an AMD EPYC with AVX2 only (fp32, ~20 samples/s).
 inherit: quick_cpu.yaml
 name: sim_to_sim_cpu
 out: runs/sim_to_sim_cpu

@@ -1,7 +1,10 @@
 # The sim-to-sim experiment's second recipe (experiments/sim_to_sim_v2.sh): what the first run
 # (experiments/sim_to_sim.sh, docs/v1/results.md) learned, from the first epoch and in one 1cycle schedule:
 # ray-relative orientation labels, occluder-rich plazas, SIM-ROM falls and CMU clips. Same validation set,
-# same model, same 2 h CPU budget.
+# same model. 78 epochs of 4096 samples; measured time per CPU kind:
+#   Intel with AMX (bf16 chosen): 116.4 min (docs/results.md, 2 shared cores)
+#   AMD EPYC, AVX2 only (fp32 chosen): ~4.4 h at the 20 samples/s of idle cores; the ETA line of `pedrec train`
+#     said 5 h 13 min (17.0 samples/s) with the cores shared (load 4). The 2 h budget holds only on the first.
 inherit: sim_to_sim_cpu.yaml
 name: sim_to_sim_v2_cpu
 out: runs/sim_to_sim_v2_cpu
