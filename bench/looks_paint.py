@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import sys
 import time
 
@@ -59,7 +58,9 @@ def main() -> None:
         out[f"{name}_s"] = round(float(np.median([x[0] for x in xs])), 3)
         out[f"{name}_cpu_s"] = round(float(np.median([x[1] for x in xs])), 3)
     out["new_body_max_s"] = round(max(x[0] for x in new), 3)
-    out.update(cpu=platform.processor() or platform.machine(), load_avg_1m=round(os.getloadavg()[0], 2))
+    from pedrec.machine import environment_facts
+
+    out.update(load_avg_1m=round(os.getloadavg()[0], 2), env=environment_facts(device="cpu (numpy/OpenCV)"))
     print(json.dumps(out))
 
 
