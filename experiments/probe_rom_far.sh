@@ -3,7 +3,7 @@
 # come from never seeing them at street distances? Six more low-lr epochs from the v2 model, once with ROM
 # gestures/falls/clips at 10-28 m from car height (rom_far) added to the data, once without (the control), and once
 # with the same motions on the street layout at the street set's camera heights and distances (rom_street).
-# Findings: docs/results.md, "How far the validation scenario is from the training one".
+# Findings: docs/v2/results.md, "How far the validation scenario is from the training one".
 #   bash experiments/probe_rom_far.sh          (about 40 min on 2 CPU cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -3,7 +3,7 @@
 # SIM-C01-style validation set (disjoint seeds, body and appearance seed ranges and motion clips), train the CPU
 # configuration in four 1cycle cycles, evaluate on the validation set and on the real persons, and write
 # docs/v1/results.md + results.json. Its lessons made the second recipe, experiments/sim_to_sim_v2.sh
-# (docs/results.md), which is the one to run.
+# (docs/v2/results.md).
 # Every step resumes: run it again after an interruption.
 #   bash experiments/sim_to_sim.sh            (about 2 h 30 min on 2 CPU cores)
 # On a rerun, finished steps are skipped: render_seconds then counts only what was rendered in this run.

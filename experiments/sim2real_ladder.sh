@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# The sim-to-real ladder: what each realism step buys on real photographs. Every rung trains the same model (ResNet-18,
+# 128x96, allocentric orientation), on the same number of rendered person-frames, for the same number of samples
+# (configs/sim2real_ladder_cpu.yaml); each rung adds one thing to the one below:
+#   a  today's lofted bodies in the old scenes (no photos, fixed light, the old sensor noise/blur/exposure only)
+#   b  Anny bodies with clothes, hair, shoes and bags
+#   c  + photo backdrops and photo-textured ground, facades and skies, buildings and street furniture
+#   d  + randomised sun and sky and the full camera effects (the scenes' defaults)
+#   e  d's renders + the training recipe: photometric augmentation and random erasing
+#   f  e + real 2D data: the 116 COCO train persons of ../shared/data/coco_train_mini
+# Each rung is scored on the real persons (pedrec sim2real: body phi against the development labels, 2D OKS AP) and
+# on a SIM-C01-style street set in the realistic look. Writes docs/results.md + results.json + the ladder plot.
+# Every step resumes: run it again after an interruption.
+#   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: all rungs)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# shellcheck source=experiments/common.sh
+source experiments/common.sh
+OUT=out/ladder
+mkdir -p "$OUT"
+LADDER_CIRCLE_SHARDS=${LADDER_CIRCLE_SHARDS:-64}
+LADDER_ROM_SHARDS=${LADDER_ROM_SHARDS:-96}
+LADDER_VAL_SHARDS=${LADDER_VAL_SHARDS:-10}
+WORKERS=${WORKERS:-2}
+
+# The old look: no photos, no buildings, the old props, fixed light, and of the camera effects only what the old
+# sensor had (read noise, defocus, exposure; the shard's JPEG quality as before).
+OLD_LOOK=(--set environment.backgrounds_dir=null --set lighting.enabled=false --set environment.buildings=0
+  --set "sensor.shot_noise=[0, 0]" --set "sensor.exposure_time_s=[0, 0]" --set "sensor.white_balance=[0, 0]"
+  --set "sensor.vignetting=[0, 0]" --set "sensor.gamma=[1, 1]" --set "sensor.tone=[0, 0]"
+  --set "sensor.chromatic_aberration_px=[0, 0]" --set sensor.downscale_share=0 --set sensor.recompress_share=0)
+# Photos and scenery but the old light and sensor (rung c).
+OLD_LIGHT=(--set lighting.enabled=false
+  --set "sensor.shot_noise=[0, 0]" --set "sensor.exposure_time_s=[0, 0]" --set "sensor.white_balance=[0, 0]"
+  --set "sensor.vignetting=[0, 0]" --set "sensor.gamma=[1, 1]" --set "sensor.tone=[0, 0]"
+  --set "sensor.chromatic_aberration_px=[0, 0]" --set sensor.downscale_share=0 --set sensor.recompress_share=0)
+OLD_PROPS_CIRCLE="{tree: 3, pole: 3, bin: 2}"
+
+LOOK=()
+set_look() {  # LOOK=(the render settings of a rung's look)
+  case $1 in
+    a) LOOK=(--set humanoid.body_model=lofted "${OLD_LOOK[@]}") ;;
+    b) LOOK=(--set humanoid.body_model=anny "${OLD_LOOK[@]}") ;;
+    c) LOOK=(--set humanoid.body_model=anny "${OLD_LIGHT[@]}") ;;
+    d) LOOK=(--set humanoid.body_model=anny) ;;
+  esac
+}
+
+ladder_render() {  # ladder_render LOOK SCENARIO SEED SHARDS [ARGS...]
+  local look=$1 scenario=$2 seed=$3 shards=$4 name t0
+  shift 4
+  name="${look}_${scenario}"
+  [ -f "$OUT/$name/manifest.json" ] && return 0
+  set_look "$look"
+  t0=$(date +%s)
+  "$BIN/simgen" render --scenario "$scenario" --out "$OUT/$name" --seed "$seed" --set shards="$shards" \
+    --workers "$WORKERS" --quiet "${LOOK[@]}" "$@"
+  render_s=$((render_s + $(date +%s) - t0))
+  "$BIN/simgen" validate "$OUT/$name"
+}
+
+render_look() {  # the two training sets of a look; the same seeds in every look, so the same people, poses and views
+  local look=$1 circle_props=() rom_props=()
+  if [ "$look" = a ] || [ "$look" = b ]; then
+    circle_props=(--set "environment.props=$OLD_PROPS_CIRCLE")
+    rom_props=(--set "environment.props={}")
+  fi
+  ladder_render "$look" circle 401 "$LADDER_CIRCLE_SHARDS" "${circle_props[@]}"
+  ladder_render "$look" rom 402 "$LADDER_ROM_SHARDS" --set actors.clips="$ROM_CLIPS" "${rom_props[@]}"
+}
+
+render_val() {  # the street set, in the realistic look, other seeds, bodies, appearances and clips than training
+  [ -f "$OUT/c01_val/manifest.json" ] && return 0
+  "$BIN/simgen" render --scenario c01 --out "$OUT/c01_val" --seed 200 --set shards="$LADDER_VAL_SHARDS" \
+    --set actors.clips="$C01_CLIPS" --set actors.clip_share=0.3 --workers "$WORKERS" --quiet
+  "$BIN/simgen" validate "$OUT/c01_val"
+}
+
+train_sets() {  # the data.train list of a rung, as YAML flow
+  local look=$1 extra=$2
+  echo "[{kind: pedrec, name: sim_circle, path: ../$OUT/${look}_circle, weight: 0.6}," \
+       " {kind: pedrec, name: sim_rom, path: ../$OUT/${look}_rom, weight: 0.4}$extra]"
+}
+
+COCO_MINI="$SHARED/coco_train_mini/person_keypoints_train_mini.json"
+RECIPE=()
+set_recipe() {  # RECIPE=(the training settings of a rung)
+  case $1 in
+    a|b|c|d) RECIPE=(--set "data.train=$(train_sets "$1" "")") ;;
+    e) RECIPE=(--set "data.train=$(train_sets d "")" --set augment.photometric.prob=0.8) ;;
+    f) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, weight: 0.15}")"
+         --set augment.photometric.prob=0.8) ;;
+  esac
+}
+
+score() {  # score RUN: the real persons and the street set
+  local run=$1
+  [ -f "$run/sim2real/sim2real.json" ] || "$BIN/pedrec" sim2real --checkpoint "$run/last.pt" --data "$SHARED" \
+    --out "$run/sim2real" --flip-test
+  [ -f "$run/eval_c01/metrics.json" ] || "$BIN/pedrec" eval --checkpoint "$run/last.pt" --data "$OUT/c01_val" \
+    --out "$run/eval_c01" --flip-test --no-progress
+}
+
+RUNGS=("$@")
+[ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f)
+render_val
+for rung in "${RUNGS[@]}"; do
+  look=$rung
+  case $rung in e|f) look=d ;; esac
+  render_look "$look"
+  run=runs/ladder/$rung
+  set_recipe "$rung"
+  train "$run" --config configs/sim2real_ladder_cpu.yaml --set "out=$run" "${RECIPE[@]}"
+  score "$run"
+done
+"$BIN/python" experiments/write_ladder.py --runs runs/ladder --data "$OUT" --out docs --script experiments/sim2real_ladder.sh
