@@ -1,4 +1,5 @@
-"""Write results.md and results.json (docs/v2/ for the second recipe) from a finished sim-to-sim run (experiments/sim_to_sim*.sh).
+"""Write results.md and results.json (docs/v2/ for the second recipe) from a finished sim-to-sim run
+(experiments/sim_to_sim*.sh).
 
 Reads the validation metrics (RUN/eval_c01/metrics.json), the sim-to-real check (sim2real.json, when run), the
 datasets' manifests and the training protocol, and lays our numbers beside the paper's.

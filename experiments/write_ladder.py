@@ -1,0 +1,227 @@
+"""Write docs/results.md, docs/results.json and the ladder plot from the sim-to-real ladder's runs
+(experiments/sim2real_ladder.sh).
+
+Per rung it reads RUNS/<rung>/sim2real/sim2real.json (real persons), RUNS/<rung>/eval_c01/metrics.json (the street
+set), RUNS/<rung>/metrics.jsonl (training time and samples) and the datasets' manifests; rungs not run yet are left
+out. The best rung is the one with the lowest real-photo body phi MAE (the development half: a choice between
+finished runs, the only tuning these labels see).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from pedrec.atomic import atomic_write, atomic_write_json
+
+#: rung -> what it adds to the one below (experiments/sim2real_ladder.sh).
+RUNGS: dict[str, str] = {
+    "a": "lofted bodies, old scenes (no photos, fixed light, old sensor)",
+    "b": "+ Anny bodies with clothes, hair, shoes and bags",
+    "c": "+ photo backdrops, photo-textured world, buildings and street furniture",
+    "d": "+ randomised sun and sky, full camera effects (the scenes' defaults)",
+    "e": "+ photometric augmentation and random erasing in training",
+    "f": "+ real 2D data: 116 COCO train persons (coco_train_mini)",
+}
+#: The paper's SIM-trained model on real photographs (MEBOW val) and on SIM-C01 (body phi).
+PAPER_REAL = {"acc22_5": 0.802, "acc45": 0.947, "mae": 16.1}
+PAPER_C01 = {"body_phi_acc22_5": 0.787, "body_phi_acc45": 0.965, "body_phi_mae": 16.0, "head_phi_acc22_5": 0.763}
+REAL_KEYS = ("real_body_phi_acc22_5", "real_body_phi_acc45", "real_body_phi_mae", "real_body_phi_median",
+             "real_body_phi_gross90", "real_body_phi_n", "real_2d_ap", "real_pck02")
+STREET_KEYS = ("body_phi_acc22_5", "body_phi_acc45", "body_phi_mae", "head_phi_acc22_5", "head_phi_acc45",
+               "head_phi_mae", "mpjpe_mm", "pck_0_2", "n")
+
+
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{100 * v:.1f}"
+
+
+def _num(v: float | None, fmt: str = "{:.1f}") -> str:
+    return "-" if v is None else fmt.format(v)
+
+
+def _json(path: Path) -> dict | None:
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def _manifest(path: Path) -> dict | None:
+    m = _json(path / "manifest.json")
+    if m is None:
+        return None
+    return {"frames": m["totals"]["frames"], "person_frames": m["totals"]["records"], "seed": m["seeds"]["seed"],
+            "scenario": m.get("scenario"), "width": m["render"].get("width"), "height": m["render"].get("height"),
+            "gl_renderer": m["render"].get("renderer")}
+
+
+def rung_result(run: Path) -> dict | None:
+    """The figures of one finished rung (None when it has no real-photo score yet)."""
+    s2r = _json(run / "sim2real" / "sim2real.json")
+    if s2r is None:
+        return None
+    street = _json(run / "eval_c01" / "metrics.json") or {}
+    epochs = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines() if line.strip()] \
+        if (run / "metrics.jsonl").is_file() else []
+    out = {k: s2r.get(k) for k in REAL_KEYS}
+    out["constant_guesses"] = s2r.get("constant_guesses", {})
+    out["street"] = {k: street.get(k) for k in STREET_KEYS}
+    out["train_seconds"] = sum(float(e.get("seconds", 0.0)) for e in epochs)
+    out["train_samples"] = sum(int(e.get("samples", 0)) for e in epochs)
+    out["train_epochs"] = len(epochs)
+    out["persons"] = s2r.get("persons", [])
+    return out
+
+
+def ladder_plot(results: dict[str, dict], guesses: dict[str, dict], path: Path) -> None:
+    """Two panels: real-photo body phi Acc(22.5) / Acc(45) and MAE per rung, with the constant guesses as lines."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rungs = list(results)
+    x = range(len(rungs))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for key, label, marker in (("real_body_phi_acc22_5", "real Acc(22.5)", "o"),
+                               ("real_body_phi_acc45", "real Acc(45)", "s")):
+        ax1.plot(x, [100 * results[r][key] for r in rungs], marker=marker, label=label)
+    ax1.plot(x, [100 * (results[r]["street"]["body_phi_acc22_5"] or 0) for r in rungs], marker="^", ls="--",
+             label="street set Acc(22.5)")
+    c270 = guesses.get("270")
+    if c270:
+        ax1.axhline(100 * c270["acc45"], color="grey", ls=":", label="constant 270: Acc(45)")
+        ax1.axhline(100 * c270["acc22_5"], color="grey", ls="-.", label="constant 270: Acc(22.5)")
+    ax1.axhline(100 * PAPER_REAL["acc45"], color="green", ls=":", lw=1, label="paper on MEBOW: Acc(45)")
+    ax1.set_ylabel("body phi accuracy %")
+    ax1.set_ylim(0, 100)
+    ax2.plot(x, [results[r]["real_body_phi_mae"] for r in rungs], marker="o", color="C3", label="real MAE")
+    ax2.plot(x, [results[r]["street"]["body_phi_mae"] or 0 for r in rungs], marker="^", ls="--", color="C4",
+             label="street set MAE")
+    best = min((g for g in guesses.values()), key=lambda g: g["mae"], default=None)
+    if best:
+        ax2.axhline(best["mae"], color="grey", ls=":", label="best constant guess MAE")
+    ax2b = ax2.twinx()
+    ax2b.bar(x, [results[r]["real_body_phi_gross90"] for r in rungs], alpha=0.2, color="C3", width=0.5)
+    ax2b.set_ylabel("real persons with error > 90 deg (bars)")
+    ax2.set_ylabel("body phi MAE deg")
+    for ax in (ax1, ax2):
+        ax.set_xticks(list(x))
+        ax.set_xticklabels(rungs)
+        ax.set_xlabel("rung")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle("The sim-to-real ladder: body orientation on real photographs (development half)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    tmp.replace(path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--runs", type=Path, default=Path("runs/ladder"))
+    ap.add_argument("--data", type=Path, default=Path("out/ladder"))
+    ap.add_argument("--out", type=Path, default=Path("docs"))
+    ap.add_argument("--notes", type=Path, default=Path(__file__).with_name("ladder_notes.md"),
+                    help="Markdown appended to results.md (the assessment; skipped when missing)")
+    ap.add_argument("--script", default="experiments/sim2real_ladder.sh")
+    ap.add_argument("--render-seconds", type=float, default=0.0)
+    args = ap.parse_args(argv)
+
+    results = {r: res for r in RUNGS if (res := rung_result(args.runs / r)) is not None}
+    if not results:
+        raise SystemExit(f"no finished rung under {args.runs} (each needs sim2real/sim2real.json)")
+    guesses = next(iter(results.values()))["constant_guesses"]
+    best = min(results, key=lambda r: results[r]["real_body_phi_mae"])
+    sets = sorted(p.name for p in args.data.iterdir() if (p / "manifest.json").is_file()) if args.data.is_dir() else []
+    data = {name: _manifest(args.data / name) for name in sets}
+    b = results[best]
+    summary = {
+        "best_rung": best,
+        **{k: b[k] for k in REAL_KEYS},
+        "street": b["street"],
+        "constant_guesses": guesses,
+        "ladder": {r: {k: v for k, v in res.items() if k not in ("persons", "constant_guesses")}
+                   for r, res in results.items()},
+        "rungs": {r: RUNGS[r] for r in results},
+        "datasets": data,
+        "paper_real_mebow": PAPER_REAL,
+        "paper_sim_c01": PAPER_C01,
+        "init": "random (nothing can be downloaded on this machine)",
+    }
+    atomic_write_json(args.out / "results.json", summary)
+    ladder_plot(results, guesses, args.out / "images" / "sim2real_ladder.png")
+
+    lines = [
+        "# Results: the sim-to-real ladder",
+        "",
+        f"Produced by `bash {args.script}` (renders, trains, scores and writes this page, `results.json` and the",
+        "plot). Every rung trains PedRecNet (ResNet-18, 128x96 input, allocentric orientation,",
+        "configs/sim2real_ladder_cpu.yaml) from **random initialisation** (nothing can be downloaded on this machine,",
+        "so no ImageNet or COCO weights), on the same rendered SIM-Circle + SIM-ROM person-frames, for the same number",
+        "of training samples; each rung adds one thing to the one below. Real photographs: the 49 persons of the",
+        "development half of ../shared/data/real_persons (body phi labelled by eye, about +-20 deg, crop-relative);",
+        "they are never trained on and only choose between finished runs. Street set: a SIM-C01-style validation set",
+        "in the realistic look (other seeds, bodies, appearances and clips than training).",
+        "",
+        "![the ladder](images/sim2real_ladder.png)",
+        "",
+        "## The ladder",
+        "",
+        "| rung | adds | real body phi Acc(22.5) % | Acc(45) % | MAE deg | errors > 90 deg | real 2D OKS AP | "
+        "real PCK@0.2 % | street body phi Acc(22.5) % | street Acc(45) % | street MAE | street head phi "
+        "Acc(22.5) % | street MPJPE mm | training |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r, res in results.items():
+        s = res["street"]
+        lines.append(
+            f"| {'**' + r + '**' if r == best else r} | {RUNGS[r]} | {_pct(res['real_body_phi_acc22_5'])} | "
+            f"{_pct(res['real_body_phi_acc45'])} | {_num(res['real_body_phi_mae'])} | "
+            f"{res['real_body_phi_gross90']} / {res['real_body_phi_n']} | {_num(res['real_2d_ap'], '{:.3f}')} | "
+            f"{_pct(res['real_pck02'])} | {_pct(s['body_phi_acc22_5'])} | {_pct(s['body_phi_acc45'])} | "
+            f"{_num(s['body_phi_mae'])} | {_pct(s['head_phi_acc22_5'])} | {_num(s['mpjpe_mm'])} | "
+            f"{res['train_samples']} samples, {res['train_seconds'] / 60:.0f} min |")
+    for c, g in guesses.items():
+        name = f"best constant guess ({c[5:]} deg, tuned on the labels)" if c.startswith("best_") else \
+            f"constant guess {c} deg"
+        lines.append(f"| - | {name} | {_pct(g['acc22_5'])} | {_pct(g['acc45'])} | {_num(g['mae'])} | "
+                     f"{g['gross']} / {g['n']} | | | | | | | | |")
+    lines.append(f"| - | paper, SIM-trained, on real MEBOW photographs | {_pct(PAPER_REAL['acc22_5'])} | "
+                 f"{_pct(PAPER_REAL['acc45'])} | {PAPER_REAL['mae']} | | | | {_pct(PAPER_C01['body_phi_acc22_5'])} | "
+                 f"{_pct(PAPER_C01['body_phi_acc45'])} | {PAPER_C01['body_phi_mae']} | "
+                 f"{_pct(PAPER_C01['head_phi_acc22_5'])} | | |")
+    lines += ["", "Training time is wall time on 2 CPU cores shared with other work (the budget is the sample count).",
+              "", "## Data", "", "| set | scenario | seed | size | frames | person-frames |",
+              "|---|---|---|---|---|---|"]
+    for name, d in data.items():
+        if d:
+            lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['width']}x{d['height']} | {d['frames']} | "
+                         f"{d['person_frames']} |")
+    renderer = next((d["gl_renderer"] for d in data.values() if d), "-")
+    lines += ["", f"Renderer: {renderer}."]
+    sheet = args.runs / best / "sim2real" / "real_persons_orientation.png"
+    if sheet.is_file():
+        import cv2
+
+        img = cv2.imread(str(sheet))
+        scale = min(1.0, 1100 / img.shape[1])
+        small = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+        (args.out / "images").mkdir(exist_ok=True)
+        cv2.imwrite(str(args.out / "images" / "real_persons_orientation.jpg"), small, [cv2.IMWRITE_JPEG_QUALITY, 80])
+        lines += ["", f"## The best rung ({best}) on the real persons", "",
+                  "Predicted body (yellow) and head (magenta) phi of all 104 persons; under each labelled person its "
+                  "label and error (red above 90 deg):", "", "![orientation on real persons]"
+                  "(images/real_persons_orientation.jpg)"]
+    if args.notes.is_file():
+        lines += ["", args.notes.read_text().rstrip()]
+    atomic_write(args.out / "results.md", "\n".join(lines) + "\n")
+    print(f"wrote {args.out / 'results.md'}, {args.out / 'results.json'} and "
+          f"{args.out / 'images' / 'sim2real_ladder.png'} (best rung: {best})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
