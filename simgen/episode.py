@@ -22,11 +22,12 @@ from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import add_actor
 from simgen.labels.labeler import ActorInfo, LabelSettings, actor_info, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners
-from simgen.render.composite import composite_backdrop, composite_sky, world_heights
+from simgen.render.composite import Backdrop, composite_sky
 from simgen.render.effects import CameraEffects, apply_effects
 from simgen.render.flow import FlowField
 from simgen.render.renderer import FrameRenderer, RenderSettings
 from simgen.scene.camera import CameraPose, xmat_to_quat
+from simgen.scene.lighting import sun_position
 from simgen.scene.world import EnvironmentParams, add_environment
 
 CAMERA_NAME = "datacam"
@@ -101,6 +102,9 @@ def pose_frame(model: mujoco.MjModel, data: mujoco.MjData, plan: EpisodePlan, t:
     model.cam_pos[cid] = cam.position
     model.cam_quat[cid] = xmat_to_quat(cam.xmat)
     model.cam_fovy[cid] = cam.fovy
+    sun = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_LIGHT, "sun")
+    if sun >= 0:  # the sun's shadow map follows the camera (light only)
+        model.light_pos[sun] = sun_position(model.light_dir[sun], cam.position, -np.asarray(cam.xmat)[:, 2])
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
     mujoco.mj_camlight(model, data)
@@ -125,7 +129,10 @@ def render_episode(
     owners = geom_owners(model, infos)
     records = 0
     flows = FlowField.for_plan(model, data, plan, pose_frame) if _needs_flow(plan) else None
-    catchers = _catcher_ids(model) if plan.background_mode == "backdrop" else None
+    backdrop = None
+    if plan.background_mode == "backdrop":
+        pose_frame(model, data, plan, 0)
+        backdrop = Backdrop(model, data, [i.geom_ids for i in infos], plan.env.sun_dir, plan.env.shadows)
     with FrameRenderer(model, render) as renderer:
         for t in range(plan.num_frames):
             pose_frame(model, data, plan, t)
@@ -152,10 +159,8 @@ def render_episode(
                     rec["action"] = action_id[a.actions[t]]
                     people.append(rec)
             image = rgb
-            if plan.background_mode == "backdrop":
-                heights = world_heights(depth, cam.K, cam.cam_to_world_mm())
-                catcher = catchers[np.clip(geom_map, -1, None) + 1]
-                image = composite_backdrop(rgb, plan.backgrounds[t], owner, catcher, heights, plan.env.shadows)
+            if backdrop is not None:
+                image = backdrop.composite(rgb, plan.backgrounds[t], owner, geom_map, depth, cam, model, data)
             elif plan.background_mode == "sky":
                 image = composite_sky(rgb, plan.backgrounds[t], owner)
             blur = flows is not None and plan.sensor[t].exposure_time_s > 0
@@ -188,15 +193,3 @@ def render_episode(
 
 def _needs_flow(plan: EpisodePlan) -> bool:
     return plan.frame_dt > 0 and plan.num_frames > 1 and any(fx.exposure_time_s > 0 for fx in plan.sensor)
-
-
-def _catcher_ids(model: mujoco.MjModel) -> np.ndarray:
-    """Per geom id + 1 (0: no geom): its shadow-catcher number, or -1 for geoms that stay rendered."""
-    from simgen.scene.world import BACKDROP_GEOMS
-
-    out = np.full(model.ngeom + 1, -1, np.int64)
-    for g in range(model.ngeom):
-        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
-        if name.startswith(BACKDROP_GEOMS):
-            out[g + 1] = g
-    return out

@@ -199,7 +199,8 @@ def _photos(cfg: ScenarioConfig, plan: EpisodePlan, rng: np.random.Generator) ->
     modes = sorted(cfg.environment.photo_modes)
     weights = np.array([cfg.environment.photo_modes[m] for m in modes], float)
     mode = modes[int(rng.choice(len(modes), p=weights / weights.sum()))]
-    name = photos.backgrounds[int(rng.integers(0, len(photos.backgrounds)))]
+    pool = photos.backdrops if mode == "backdrop" else photos.backgrounds
+    name = pool[int(rng.integers(0, len(pool)))]
     T, W, H = plan.num_frames, cfg.render.width, cfg.render.height
     if mode == "world":
         for kind in ("road", "sidewalk", "ground"):

@@ -69,59 +69,163 @@ def warp_photo(photo: np.ndarray, p: Placement, width: int, height: int) -> np.n
     return cv2.warpAffine(photo, m, (width, height), flags=interp, borderMode=cv2.BORDER_REFLECT)
 
 
-def world_heights(depth: np.ndarray, K: np.ndarray, cam_to_world_mm: np.ndarray) -> np.ndarray:
-    """(H, W) world height (m) of the surface seen at each pixel, from the depth map (m along the camera axis)."""
-    H, W = depth.shape
-    v, u = np.mgrid[0:H, 0:W].astype(np.float32)
-    z = depth.astype(np.float32)
-    x = (u + 0.5 - np.float32(K[0, 2])) * z / np.float32(K[0, 0])
-    y = (np.float32(K[1, 2]) - v - 0.5) * z / np.float32(K[1, 1])
-    R = cam_to_world_mm[2, :3].astype(np.float32)
-    return R[0] * x + R[1] * y + R[2] * z + np.float32(cam_to_world_mm[2, 3] / 1000.0)
-
-
-def shadow_factor(rgb: np.ndarray, catcher_id: np.ndarray, flat: np.ndarray | None = None) -> np.ndarray:
-    """(H, W) brightness of each catcher pixel over its catcher's unshadowed brightness (1 elsewhere).
-
-    A flat, untextured, non-specular surface under directional lights has one colour where it is lit; the 95th
-    percentile of each catcher's brightness is that colour, and shadows are darker in proportion. `flat` limits
-    this to the horizontal faces (the kerbs' and facades' sides keep the photo as it is)."""
-    luma = rgb.astype(np.float32) @ np.float32([0.299, 0.587, 0.114])
-    out = np.ones(luma.shape, np.float32)
-    sel = catcher_id >= 0 if flat is None else (catcher_id >= 0) & flat
-    for cid in np.unique(catcher_id[sel]):
-        m = sel & (catcher_id == cid)
-        ref = float(np.percentile(luma[m], 95))
-        if ref > 1.0:
-            out[m] = np.clip(luma[m] / ref, 0.0, 1.0)
-    return out
-
-
+NEAR_MARGIN_M = 2.0  # props up to this far behind the farthest visible person are among the people, and stay
+SHADOW_SLACK_M = 0.5  # a caught shadow is kept within a caster's shadow length (+ this) of it
 FLAT_HEIGHTS_M = (0.0, 0.12)  # the ground and road, the sidewalk tops (simgen.scene.world.SIDEWALK_HEIGHT)
+FLAT_TOL_M = 0.015
+LIT_PERCENTILE = 95  # of the flat catchers' brightness: their unshadowed colour
 
 
-def composite_backdrop(
-    rgb: np.ndarray,
-    photo_view: np.ndarray,
-    owner: np.ndarray,
-    catcher_id: np.ndarray,
-    heights: np.ndarray | None = None,
-    shadows: bool = True,
-) -> np.ndarray:
-    """Rendered people and props over the photo: catchers show the photo times their shadow factor, the sky shows
-    the photo, everything else stays rendered. `catcher_id` (H, W) numbers the catcher surfaces (-1 elsewhere);
-    `heights` (H, W, world z in m) picks their horizontal faces, where shadows are caught."""
-    flat = None
-    if heights is not None:
-        flat = np.zeros(heights.shape, bool)
-        for z in FLAT_HEIGHTS_M:
-            flat |= np.abs(heights - z) < 0.015
-    factor = shadow_factor(rgb, catcher_id, flat) if shadows else np.ones(owner.shape, np.float32)
-    show = (catcher_id >= 0) | (owner == BACKGROUND)
-    alpha = cv2.GaussianBlur(show.astype(np.float32), (3, 3), 0.6)  # soft silhouettes, as a lens gives
-    photo = photo_view.astype(np.float32) * factor[..., None]
-    out = rgb.astype(np.float32) * (1 - alpha[..., None]) + photo * alpha[..., None]
-    return np.clip(out + 0.5, 0, 255).astype(np.uint8)
+def world_points(depth: np.ndarray, u: np.ndarray, v: np.ndarray, K: np.ndarray,
+                 cam_to_world_mm: np.ndarray) -> np.ndarray:
+    """(N, 3) world points (m) seen at pixels (u, v) (N,) with depth (N,) (m along the camera axis)."""
+    z = depth.astype(np.float64)
+    y = (K[1, 2] - v - 0.5) * z / K[1, 1]
+    x = (u + 0.5 - K[0, 2] + K[0, 1] * y / np.maximum(z, 1e-9)) * z / K[0, 0]
+    R, t = cam_to_world_mm[:3, :3], cam_to_world_mm[:3, 3] / 1000.0
+    return np.stack([R[i, 0] * x + R[i, 1] * y + R[i, 2] * z + t[i] for i in range(3)], axis=-1)
+
+
+@dataclass(frozen=True)
+class Casters:
+    """Objects that stand on the ground: world centre (N, 2) m, horizontal radius (N,) m and top height (N,) m."""
+
+    xy: np.ndarray
+    radius: np.ndarray
+    top: np.ndarray
+
+
+def casters_of(model, data, geom_groups: list[np.ndarray]) -> Casters:
+    """One caster per group of geom ids (a prop's or a person's geoms), from the posed geoms' bounding spheres."""
+    xy, radius, top = [], [], []
+    for g in geom_groups:
+        p = data.geom_xpos[g]
+        rb = model.geom_rbound[g]
+        c = p[:, :2].mean(axis=0)
+        xy.append(c)
+        radius.append(float(np.max(np.linalg.norm(p[:, :2] - c, axis=1) + rb)))
+        top.append(float(np.max(p[:, 2] + rb)))
+    return Casters(np.array(xy).reshape(-1, 2), np.array(radius), np.array(top))
+
+
+# what a rendered pixel is, in backdrop compositing (a per-geom lookup table of the episode)
+RENDERED, WALL, FLAT, RAISED, DROPPED = 0, 1, 2, 3, 4  # WALL..DROPPED show the photo; FLAT and RAISED catch shadows
+
+
+class Backdrop:
+    """Backdrop compositing of one episode: the photo is the background, rendered pixels stay only where they can
+    matter to a person.
+
+    The ground, road, sidewalks and facades are flat grey shadow catchers: every catcher pixel shows the photo,
+    darkened on the horizontal faces by the shadow factor (rendered brightness over the catchers' unshadowed
+    brightness, the same for all of them: one flat grey material under directional light). People always stay
+    rendered. A prop stays only in frames where it stands among or in front of the people (its nearest point at
+    most NEAR_MARGIN_M behind the farthest visible person): a prop behind everyone can never occlude a person and
+    would float on the photo's own scenery, so the photo shows there instead, and shadows are caught only within
+    the shadow length of a person or a prop that stays. Only pixels are chosen here; the geometry (and so every
+    label) is the same with and without the photo."""
+
+    def __init__(self, model, data, people_geoms: list[np.ndarray], sun_dir, shadows: bool = True) -> None:
+        import mujoco
+
+        from simgen.scene.world import BACKDROP_GEOMS, FLAT_GEOMS, RAISED_FLAT_GEOMS
+
+        n = model.ngeom
+        self.kind = np.full(n + 1, RENDERED, np.uint8)  # indexed by geom id + 1 (0: no geom)
+        self.prop_of = np.full(n + 1, -1, np.int64)
+        bodies: dict[int, list[int]] = {}
+        for g in range(n):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+            if name.startswith(BACKDROP_GEOMS):
+                self.kind[g + 1] = FLAT if name.startswith(FLAT_GEOMS) else RAISED if name.startswith(
+                    RAISED_FLAT_GEOMS) else WALL
+                continue
+            b = int(model.geom_bodyid[g])
+            if (mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or "").startswith("prop"):
+                bodies.setdefault(b, []).append(g)
+        self.prop_geoms = [np.array(gs) for gs in bodies.values()]
+        for k, gs in enumerate(self.prop_geoms):
+            self.prop_of[gs + 1] = k
+        self.props = casters_of(model, data, self.prop_geoms)
+        self.people_geoms = people_geoms
+        self.shadows = shadows
+        d = np.asarray(sun_dir, float)
+        self.shadow_per_m = float(np.hypot(d[0], d[1])) / max(-d[2], 0.05)  # shadow length per metre of height
+
+    def kept_props(self, cam, owner: np.ndarray, depth: np.ndarray) -> np.ndarray:
+        """(P,) bool: the props that stay rendered in this frame."""
+        person = owner >= 0
+        if not self.prop_geoms or not person.any():
+            return np.zeros(len(self.prop_geoms), bool)
+        far = float(depth[person].max())
+        centre = np.column_stack([self.props.xy, self.props.top / 2])
+        nearest = cam.world_to_cam_mm(centre)[:, 2] / 1000.0 - self.props.radius
+        return nearest <= far + NEAR_MARGIN_M
+
+    def composite(self, rgb: np.ndarray, photo_view: np.ndarray, owner: np.ndarray, geom_map: np.ndarray,
+                  depth: np.ndarray, cam, model, data) -> np.ndarray:
+        """The frame on the photo: people and the props that stay, rendered; everything else the photo, with the
+        caught shadows of what stays."""
+        keep = self.kept_props(cam, owner, depth)
+        lut = self.kind.copy()
+        lut[(self.prop_of >= 0) & ~np.append(keep, True)[self.prop_of]] = DROPPED
+        kind = lut[np.clip(geom_map, -1, None) + 1]
+        kind[owner == BACKGROUND] = WALL  # the sky: the photo as it is
+        shaded = photo_view
+        if self.shadows:
+            found = self._shadows(rgb, kind, depth, cam, model, data, keep)
+            if found is not None:
+                ys, xs, f = found
+                shaded = photo_view.copy()
+                shaded[ys, xs] = (shaded[ys, xs] * f[:, None] + 0.5).astype(np.uint8)
+        show = cv2.compare(kind, RENDERED, cv2.CMP_GT)  # 255 where the photo shows
+        out = rgb.copy()
+        cv2.copyTo(shaded, show, out)
+        # soft silhouettes, as a lens gives: blend the rendered edge pixels with the photo
+        alpha = cv2.GaussianBlur(show, (3, 3), 0.6)
+        edge = cv2.findNonZero(cv2.inRange(alpha, 1, 254))
+        if edge is not None:
+            xs, ys = edge.reshape(-1, 2).T
+            a = alpha[ys, xs].astype(np.float32)[:, None] * np.float32(1 / 255)
+            out[ys, xs] = (rgb[ys, xs] * (1 - a) + shaded[ys, xs] * a + 0.5).astype(np.uint8)
+        return out
+
+    def _shadows(self, rgb, kind, depth, cam, model, data, keep):
+        """(rows, cols, factor) of the caught shadow pixels, or None: horizontal catcher pixels darker than the
+        catchers' unshadowed brightness, within the shadow length of a person or a kept prop."""
+        K, T = cam.K, cam.cam_to_world_mm()
+        raised = cv2.findNonZero(cv2.compare(kind, RAISED, cv2.CMP_EQ))
+        if raised is not None:  # sidewalks: their tops catch shadows, the kerb sides keep the photo as it is
+            xs, ys = raised.reshape(-1, 2).T
+            h = world_points(depth[ys, xs], xs, ys, K, T)[:, 2]
+            top = np.zeros(h.shape, bool)
+            for z in FLAT_HEIGHTS_M:
+                top |= np.abs(h - z) < FLAT_TOL_M
+            kind[ys[top], xs[top]] = FLAT
+        flat = kind == FLAT
+        gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+        hist = np.bincount(gray[flat], minlength=256)
+        if not hist.sum():
+            return None
+        ref = int(np.searchsorted(np.cumsum(hist), LIT_PERCENTILE / 100.0 * hist.sum()))
+        if ref <= 1:
+            return None
+        dark = cv2.findNonZero((flat & (gray < ref)).view(np.uint8))
+        if dark is None:
+            return None
+        xs, ys = dark.reshape(-1, 2).T
+        casters = [casters_of(model, data, self.people_geoms)] if self.people_geoms else []
+        if keep.any():
+            casters.append(Casters(self.props.xy[keep], self.props.radius[keep], self.props.top[keep]))
+        if not casters:
+            return None
+        xy = np.concatenate([c.xy for c in casters])
+        reach = np.concatenate([c.radius + np.maximum(c.top, 0.0) * self.shadow_per_m for c in casters])
+        p = world_points(depth[ys, xs], xs, ys, K, T)[:, :2]
+        d2 = ((p[:, None, :] - xy[None, :, :]) ** 2).sum(axis=-1)
+        near = (d2 <= (reach + SHADOW_SLACK_M)[None, :] ** 2).any(axis=1)
+        f = gray[ys[near], xs[near]].astype(np.float32) / np.float32(ref)
+        return ys[near], xs[near], f
 
 
 def composite_sky(rgb: np.ndarray, photo_view: np.ndarray, owner: np.ndarray) -> np.ndarray:

@@ -70,6 +70,7 @@ def sample_effects(rng: np.random.Generator, cfg, jpeg_quality: tuple[int, int])
 NOISE_MARGIN = 64  # px: noise patterns are windows of a larger field at a per-frame offset
 _NOISE_FIELDS: dict[tuple[int, ...], np.ndarray] = {}
 _VIGNETTE: dict[tuple[int, int], np.ndarray] = {}
+_GRIDS: dict[tuple[int, int], np.ndarray] = {}
 
 
 def _noise(shape: tuple[int, ...], seed: int) -> np.ndarray:
@@ -93,23 +94,48 @@ def _radius2(h: int, w: int) -> np.ndarray:
     return r
 
 
+def _grid(h: int, w: int) -> np.ndarray:
+    """(h, w, 2) float32 pixel coordinates (x, y), cached per size."""
+    g = _GRIDS.get((h, w))
+    if g is None:
+        y, x = np.mgrid[0:h, 0:w].astype(np.float32)
+        g = _GRIDS[(h, w)] = np.ascontiguousarray(np.stack([x, y], axis=-1))
+    return g
+
+
 def motion_blur(img: np.ndarray, flow: np.ndarray, samples: int = MOTION_SAMPLES) -> np.ndarray:
     """Average `img` along each pixel's motion vector `flow` (H, W, 2 px, centred on the pixel); only the box of
-    moving pixels is resampled (a static camera sees only the people move)."""
-    moving = np.abs(flow).max(axis=2) >= 0.25
+    moving pixels is resampled (a static camera sees only the people move), with one sample per pixel of the
+    longest motion (2 to `samples`)."""
+    speed = cv2.max(np.abs(flow[..., 0]), np.abs(flow[..., 1]))
+    moving = speed >= 0.25
     out = img.copy()
-    if not moving.any():
+    rows = np.flatnonzero(moving.any(axis=1))
+    if not rows.size:
         return out
-    rows, cols = np.flatnonzero(moving.any(axis=1)), np.flatnonzero(moving.any(axis=0))
+    cols = np.flatnonzero(moving.any(axis=0))
     y0, y1, x0, x1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
-    f = flow[y0:y1, x0:x1]
-    gy, gx = np.mgrid[y0:y1, x0:x1].astype(np.float32)
+    f = np.ascontiguousarray(flow[y0:y1, x0:x1])
+    grid = np.ascontiguousarray(_grid(*img.shape[:2])[y0:y1, x0:x1])
+    n = int(np.clip(np.ceil(float(speed[y0:y1, x0:x1].max())) + 1, 2, samples))
     acc = np.zeros((y1 - y0, x1 - x0, img.shape[2]), np.float32)
-    for s in np.linspace(-0.5, 0.5, samples, dtype=np.float32):
-        acc += cv2.remap(img, gx + s * f[..., 0], gy + s * f[..., 1], cv2.INTER_LINEAR,
-                         borderMode=cv2.BORDER_REPLICATE)
-    out[y0:y1, x0:x1] = (acc * np.float32(1.0 / samples) + 0.5).astype(np.uint8)
+    coords = np.empty_like(grid)
+    for s in np.linspace(-0.5, 0.5, n, dtype=np.float32):
+        cv2.scaleAdd(f, float(s), grid, dst=coords)
+        cv2.accumulate(cv2.remap(img, coords, None, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE), acc)
+    out[y0:y1, x0:x1] = cv2.convertScaleAbs(acc, alpha=1.0 / n)
     return out
+
+
+def tone_lut(gamma: float, tone: float) -> np.ndarray:
+    """The 256-entry uint8 curve of gamma (output = input ** (1 / gamma)) then the tone S-curve (smoothstep blend:
+    more contrast in the mid-tones, soft shoulders)."""
+    f = np.arange(256, dtype=np.float64) / 255.0
+    if gamma != 1.0:
+        f = f ** (1.0 / gamma)
+    if tone > 0:
+        f = f + tone * (f * f * (3 - 2 * f) - f)
+    return np.clip(f * 255.0 + 0.5, 0, 255).astype(np.uint8)
 
 
 def apply_effects(rgb: np.ndarray, fx: CameraEffects, flow_px_per_s: np.ndarray | None = None) -> np.ndarray:
@@ -118,37 +144,42 @@ def apply_effects(rgb: np.ndarray, fx: CameraEffects, flow_px_per_s: np.ndarray 
     img = rgb
     h, w = img.shape[:2]
     if flow_px_per_s is not None and fx.exposure_time_s > 0:
-        flow = flow_px_per_s.astype(np.float32) * np.float32(fx.exposure_time_s)
+        flow = flow_px_per_s * np.float32(fx.exposure_time_s)
         if float(np.abs(flow).max()) >= MIN_BLUR_PX:
             img = motion_blur(img, flow)
     if fx.defocus_sigma > 0:
         img = cv2.GaussianBlur(img, (0, 0), fx.defocus_sigma)
-    f = img.astype(np.float32) * np.float32(1.0 / 255.0)
     gain = np.array([1.0 + fx.white_balance, 1.0, 1.0 - fx.white_balance], np.float32) * np.float32(fx.exposure)
-    if not np.allclose(gain, 1.0):
-        f = f * gain
-    if fx.vignetting > 0:
-        f = f * (1.0 - np.float32(fx.vignetting) * _radius2(h, w))
-    if fx.shot_noise > 0 or fx.read_noise > 0:
-        std = np.float32(fx.read_noise / 255.0)
-        if fx.shot_noise > 0:
-            std = np.sqrt(std**2 + np.float32(fx.shot_noise**2 / 255.0) * np.clip(f, 0, None))
-        f = f + _noise(f.shape, fx.seed) * std
-    f = np.clip(f, 0.0, 1.0)
-    if fx.gamma != 1.0:
-        f = f ** np.float32(1.0 / fx.gamma)
-    if fx.tone > 0:  # smoothstep blend: more contrast in the mid-tones, soft shoulders
-        f = f + np.float32(fx.tone) * (f * f * (3 - 2 * f) - f)
-    out = (f * 255.0 + 0.5).astype(np.uint8)
+    has_gain = not np.allclose(gain, 1.0)
+    if has_gain or fx.vignetting > 0 or fx.shot_noise > 0 or fx.read_noise > 0:
+        f = img.astype(np.float32)  # 8-bit units
+        if fx.vignetting > 0:
+            f *= (1.0 - np.float32(fx.vignetting) * _radius2(h, w)) * gain
+        elif has_gain:
+            f *= gain
+        if fx.shot_noise > 0 or fx.read_noise > 0:  # std = sqrt(read^2 + shot^2 * value) in 8-bit units
+            std = f * np.float32(fx.shot_noise**2)
+            std += np.float32(fx.read_noise**2)
+            np.sqrt(std, out=std)
+            std *= _noise(f.shape, fx.seed)
+            f += std
+        np.maximum(f, 0.0, out=f)
+        img = cv2.convertScaleAbs(f)  # rounds and saturates at 255
+    if fx.gamma != 1.0 or fx.tone > 0:
+        img = cv2.LUT(img, tone_lut(fx.gamma, fx.tone))
+    out = img if img is not rgb else rgb.copy()
     if fx.chromatic_px > 0:  # lateral chromatic aberration: red scaled out, blue in, about the centre
         s = fx.chromatic_px / (0.5 * float(np.hypot(w, h)))
+        planes = list(cv2.split(out))
         for c, k in ((0, 1 + s), (2, 1 - s)):
             m = np.float32([[k, 0, (1 - k) * (w - 1) / 2], [0, k, (1 - k) * (h - 1) / 2]])
-            out[..., c] = cv2.warpAffine(out[..., c], m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT)
+            planes[c] = cv2.warpAffine(planes[c], m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT)
+        out = cv2.merge(planes)
     if fx.downscale < 1.0:
         small = (max(1, round(w * fx.downscale)), max(1, round(h * fx.downscale)))
         out = cv2.resize(cv2.resize(out, small, interpolation=cv2.INTER_AREA), (w, h), interpolation=cv2.INTER_LINEAR)
     if fx.recompress_quality > 0:
-        ok, buf = cv2.imencode(".jpg", out[..., ::-1], [cv2.IMWRITE_JPEG_QUALITY, int(fx.recompress_quality)])
-        out = cv2.imdecode(buf, cv2.IMREAD_COLOR)[..., ::-1]
+        ok, buf = cv2.imencode(".jpg", cv2.cvtColor(out, cv2.COLOR_RGB2BGR),
+                               [cv2.IMWRITE_JPEG_QUALITY, int(fx.recompress_quality)])
+        out = cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
     return np.ascontiguousarray(out)

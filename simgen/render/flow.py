@@ -73,17 +73,42 @@ def _project(cam: CameraPose, world_m: np.ndarray) -> np.ndarray:
     return project(pc, cam.K)
 
 
+_RAYS: dict[tuple, np.ndarray] = {}
+
+
+def _rays(H: int, W: int, K: np.ndarray) -> np.ndarray:
+    """(3, H, W) float32 camera-frame direction of each pixel centre with z = 1 (cached per size and K)."""
+    key = (H, W, *np.round(K.ravel(), 9))
+    r = _RAYS.get(key)
+    if r is None:
+        v, u = np.mgrid[0:H, 0:W].astype(np.float64) + 0.5
+        y = (K[1, 2] - v) / K[1, 1]
+        x = (u - K[0, 2] + K[0, 1] * y) / K[0, 0]
+        r = _RAYS[key] = np.stack([x, y, np.ones_like(x)]).astype(np.float32)
+    return r
+
+
 def _camera_flow(cam: CameraPose, cam0: CameraPose, cam1: CameraPose, depth: np.ndarray, dt: float) -> np.ndarray:
-    """Image velocity of the static world seen at each pixel while the camera moves from cam0 to cam1."""
+    """Image velocity of the static world seen at each pixel while the camera moves from cam0 to cam1.
+
+    A pixel's camera-frame point p = z * ray is p_k = A_k ray z + b_k in camera k (A_k = R_k^T R,
+    b_k = R_k^T (t - t_k)), projected as in pedrec.geometry.project; float32, one pass per term."""
     H, W = depth.shape
-    K = cam.K
-    v, u = np.mgrid[0:H, 0:W].astype(np.float64)
-    u += 0.5
-    v += 0.5
-    z = np.clip(np.where(depth > 0, depth, FAR_M), 0.05, FAR_M).astype(np.float64) * 1000.0  # mm
-    pc = np.stack([(u - K[0, 2]) * z / K[0, 0], (K[1, 2] - v) * z / K[1, 1], z], axis=-1).reshape(-1, 3)
+    rays = _rays(H, W, cam.K)
+    z = np.clip(np.where(depth > 0, depth, FAR_M), 0.05, FAR_M).astype(np.float32) * np.float32(1000.0)  # mm
     T = cam.cam_to_world_mm()
-    world_m = (pc @ T[:3, :3].T + T[:3, 3]) / 1000.0
-    uv0 = _project(cam0, world_m)
-    uv1 = _project(cam1, world_m)
-    return np.nan_to_num((uv1 - uv0) / dt).reshape(H, W, 2).astype(np.float32)
+    uv = []
+    for ck in (cam0, cam1):
+        Tk = ck.cam_to_world_mm()
+        A = (Tk[:3, :3].T @ T[:3, :3]).astype(np.float32)
+        b = (Tk[:3, :3].T @ (T[:3, 3] - Tk[:3, 3])).astype(np.float32)
+        pk = [(A[i, 0] * rays[0] + A[i, 1] * rays[1] + A[i, 2]) * z + b[i] for i in range(3)]
+        zk = np.maximum(pk[2], np.float32(1.0))
+        K = ck.K
+        my = -pk[1] / zk
+        u = np.float32(K[0, 0]) * pk[0] / zk + np.float32(K[0, 1]) * my + np.float32(K[0, 2])
+        v = np.float32(K[1, 1]) * my + np.float32(K[1, 2])
+        uv.append((u, v))
+    (u0, v0), (u1, v1) = uv
+    inv = np.float32(1.0 / dt)
+    return np.nan_to_num(np.stack([(u1 - u0) * inv, (v1 - v0) * inv], axis=-1))

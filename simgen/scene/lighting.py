@@ -13,6 +13,9 @@ import numpy as np
 
 from simgen.scene.world import EnvironmentParams
 
+SHADOW_FOCUS_M = 12.0  # the sun's shadow map is centred on the ground this far in front of the camera
+SUN_DISTANCE_M = 40.0  # the sun's position, this far from that point against its direction
+
 
 @dataclass(frozen=True)
 class Lighting:
@@ -82,3 +85,16 @@ def apply_lighting(env: EnvironmentParams, light: Lighting) -> EnvironmentParams
         shadow_softness=light.shadow_softness,
         headlight=light.headlight,
     )
+
+
+def sun_position(sun_dir, cam_position, cam_forward) -> np.ndarray:
+    """Where the directional sun goes for one frame: MuJoCo centres a directional light's shadow map
+    (+-SHADOW_CLIP * extent metres) on the light's axis through its position, so the axis goes through the ground
+    SHADOW_FOCUS_M in front of the camera; a fixed position leaves the people without shadows once a low sun's
+    axis meets the ground far away. Light only: nothing here changes a label."""
+    f = np.array([cam_forward[0], cam_forward[1], 0.0])
+    n = float(np.linalg.norm(f))
+    f = f / n if n > 1e-6 else np.zeros(3)
+    focus = np.array([cam_position[0], cam_position[1], 0.0]) + SHADOW_FOCUS_M * f
+    d = np.asarray(sun_dir, float)
+    return focus - SUN_DISTANCE_M * d / max(float(np.linalg.norm(d)), 1e-9)

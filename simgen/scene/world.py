@@ -276,6 +276,8 @@ def _geom(parent, gtype, size, pos, rgba=None, material=None, quat=None, name=No
 
 GREY = (0.5, 0.5, 0.5)  # backdrop shadow catchers: flat, untextured, not specular
 BACKDROP_GEOMS = ("ground", "road", "sidewalk-1", "sidewalk+1", "centreline", "building")  # name prefixes
+FLAT_GEOMS = ("ground", "road", "centreline")  # catchers that are horizontal everywhere (shadows are caught on them)
+RAISED_FLAT_GEOMS = ("sidewalk",)  # catchers with a horizontal top and vertical sides
 
 
 def _photo_texture(spec, name: str, img: np.ndarray, repeat: tuple[float, float]) -> str:
