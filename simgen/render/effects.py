@@ -106,13 +106,13 @@ def _grid(h: int, w: int) -> np.ndarray:
 def motion_blur(img: np.ndarray, flow: np.ndarray, samples: int = MOTION_SAMPLES) -> np.ndarray:
     """Average `img` along each pixel's motion vector `flow` (H, W, 2 px, centred on the pixel); only the box of
     moving pixels is resampled (a static camera sees only the people move), with one sample per pixel of the
-    longest motion (2 to `samples`)."""
+    longest motion (2 to `samples`); below MIN_BLUR_PX of longest motion the frame is returned as it is."""
     speed = cv2.max(np.abs(flow[..., 0]), np.abs(flow[..., 1]))
     moving = speed >= 0.25
-    out = img.copy()
     rows = np.flatnonzero(moving.any(axis=1))
-    if not rows.size:
-        return out
+    if not rows.size or float(speed.max()) < MIN_BLUR_PX:
+        return img
+    out = img.copy()
     cols = np.flatnonzero(moving.any(axis=0))
     y0, y1, x0, x1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
     f = np.ascontiguousarray(flow[y0:y1, x0:x1])
@@ -144,9 +144,7 @@ def apply_effects(rgb: np.ndarray, fx: CameraEffects, flow_px_per_s: np.ndarray 
     img = rgb
     h, w = img.shape[:2]
     if flow_px_per_s is not None and fx.exposure_time_s > 0:
-        flow = flow_px_per_s * np.float32(fx.exposure_time_s)
-        if float(np.abs(flow).max()) >= MIN_BLUR_PX:
-            img = motion_blur(img, flow)
+        img = motion_blur(img, flow_px_per_s * np.float32(fx.exposure_time_s))
     if fx.defocus_sigma > 0:
         img = cv2.GaussianBlur(img, (0, 0), fx.defocus_sigma)
     gain = np.array([1.0 + fx.white_balance, 1.0, 1.0 - fx.white_balance], np.float32) * np.float32(fx.exposure)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import cv2
 import mujoco
 import numpy as np
 
@@ -46,25 +47,23 @@ class FlowField:
         return t0, t1, float(dt)
 
     def frame(self, t: int, geom_map: np.ndarray, depth: np.ndarray) -> np.ndarray:
-        """(H, W, 2) image velocity in px/s of frame `t` given its geom-id map and depth map (m)."""
+        """(H, W, 2) image velocity in px/s of frame `t` given its geom-id map (-1: no geom) and depth map (m)."""
         t0, t1, dt = self._span(t)
-        H, W = geom_map.shape
-        flow = np.zeros((H, W, 2), np.float32)
         if dt <= 0:
-            return flow
+            return np.zeros(geom_map.shape + (2,), np.float32)
         cam = self.plan.cameras[t]
+        flow = None
+        if self.plan.camera_continuous:
+            flow = _camera_flow(cam, self.plan.cameras[t0], self.plan.cameras[t1], depth, dt)
         g = np.flatnonzero(self.moving)
         if g.size:
             uv0 = _project(cam, self.positions[t0, g])
             uv1 = _project(cam, self.positions[t1, g])
-            lut = np.zeros((geom_map.max(initial=-1) + 2, 2), np.float32)
-            vel = np.nan_to_num((uv1 - uv0) / dt).astype(np.float32)
-            keep = g < lut.shape[0] - 1
-            lut[g[keep] + 1] = vel[keep]
-            flow += lut[np.clip(geom_map, -1, lut.shape[0] - 2) + 1]
-        if self.plan.camera_continuous:
-            flow += _camera_flow(cam, self.plan.cameras[t0], self.plan.cameras[t1], depth, dt)
-        return flow
+            lut = np.zeros((self.positions.shape[1] + 1, 2), np.float32)  # indexed by geom id + 1
+            lut[g + 1] = np.nan_to_num((uv1 - uv0) / dt)
+            bodies = lut[geom_map + 1]
+            flow = bodies if flow is None else cv2.add(flow, bodies)
+        return flow if flow is not None else np.zeros(geom_map.shape + (2,), np.float32)
 
 
 def _project(cam: CameraPose, world_m: np.ndarray) -> np.ndarray:
