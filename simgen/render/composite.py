@@ -169,7 +169,7 @@ class Backdrop:
         keep = self.kept_props(cam, owner, depth)
         lut = self.kind.copy()
         lut[(self.prop_of >= 0) & ~np.append(keep, True)[self.prop_of]] = DROPPED
-        kind = lut[np.clip(geom_map, -1, None) + 1]
+        kind = np.take(lut, geom_map + 1)  # geom_map: -1 (no geom) or a geom id
         kind[owner == BACKGROUND] = WALL  # the sky: the photo as it is
         shaded = photo_view
         if self.shadows:

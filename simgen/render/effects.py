@@ -70,6 +70,7 @@ def sample_effects(rng: np.random.Generator, cfg, jpeg_quality: tuple[int, int])
 NOISE_MARGIN = 64  # px: noise patterns are windows of a larger field at a per-frame offset
 _NOISE_FIELDS: dict[tuple[int, ...], np.ndarray] = {}
 _VIGNETTE: dict[tuple[int, int], np.ndarray] = {}
+_VIGNETTE3: dict[tuple[int, int], np.ndarray] = {}
 _GRIDS: dict[tuple[int, int], np.ndarray] = {}
 
 
@@ -101,6 +102,21 @@ def _grid(h: int, w: int) -> np.ndarray:
         y, x = np.mgrid[0:h, 0:w].astype(np.float32)
         g = _GRIDS[(h, w)] = np.ascontiguousarray(np.stack([x, y], axis=-1))
     return g
+
+
+def _vignette(h: int, w: int, strength: float, gain: np.ndarray) -> np.ndarray:
+    """(h, w, 3) float32 multiplier gain * (1 - strength * r^2) (two per-channel scalar passes)."""
+    r3 = _VIGNETTE3.get((h, w))
+    if r3 is None:
+        r3 = _VIGNETTE3[(h, w)] = np.ascontiguousarray(np.repeat(_radius2(h, w), 3, axis=2))
+    g = [float(c) for c in gain]
+    return cv2.add(cv2.multiply(r3, tuple(-strength * c for c in g) + (0.0,)), tuple(g) + (0.0,))
+
+
+def _gain_lut(gain: np.ndarray) -> np.ndarray:
+    """(256, 1, 3) uint8 lookup table of a per-channel gain (rounded, saturated)."""
+    x = np.arange(256, dtype=np.float32)[:, None] * gain[None, :]
+    return np.clip(x + 0.5, 0, 255).astype(np.uint8)[:, None, :]
 
 
 def motion_blur(img: np.ndarray, flow: np.ndarray, samples: int = MOTION_SAMPLES) -> np.ndarray:
@@ -148,21 +164,14 @@ def apply_effects(rgb: np.ndarray, fx: CameraEffects, flow_px_per_s: np.ndarray 
     if fx.defocus_sigma > 0:
         img = cv2.GaussianBlur(img, (0, 0), fx.defocus_sigma)
     gain = np.array([1.0 + fx.white_balance, 1.0, 1.0 - fx.white_balance], np.float32) * np.float32(fx.exposure)
-    has_gain = not np.allclose(gain, 1.0)
-    if has_gain or fx.vignetting > 0 or fx.shot_noise > 0 or fx.read_noise > 0:
-        f = img.astype(np.float32)  # 8-bit units
-        if fx.vignetting > 0:
-            f *= (1.0 - np.float32(fx.vignetting) * _radius2(h, w)) * gain
-        elif has_gain:
-            f *= gain
-        if fx.shot_noise > 0 or fx.read_noise > 0:  # std = sqrt(read^2 + shot^2 * value) in 8-bit units
-            std = f * np.float32(fx.shot_noise**2)
-            std += np.float32(fx.read_noise**2)
-            np.sqrt(std, out=std)
-            std *= _noise(f.shape, fx.seed)
-            f += std
-        np.maximum(f, 0.0, out=f)
-        img = cv2.convertScaleAbs(f)  # rounds and saturates at 255
+    if fx.vignetting > 0:  # gain x vignetting, one multiply (saturating, rounding)
+        img = cv2.multiply(img, _vignette(h, w, fx.vignetting, gain), dtype=cv2.CV_8U)
+    elif not np.allclose(gain, 1.0):  # a per-channel gain is a lookup
+        img = cv2.LUT(img, _gain_lut(gain))
+    if fx.shot_noise > 0 or fx.read_noise > 0:  # std = sqrt(read^2 + shot^2 * value) in 8-bit units
+        lut = np.sqrt(np.float32(fx.read_noise**2) + np.float32(fx.shot_noise**2) * np.arange(256, dtype=np.float32))
+        noise = cv2.multiply(cv2.LUT(img, lut), _noise(img.shape, fx.seed))
+        img = cv2.add(img, noise, dtype=cv2.CV_8U)
     if fx.gamma != 1.0 or fx.tone > 0:
         img = cv2.LUT(img, tone_lut(fx.gamma, fx.tone))
     out = img if img is not rgb else rgb.copy()
@@ -175,7 +184,9 @@ def apply_effects(rgb: np.ndarray, fx: CameraEffects, flow_px_per_s: np.ndarray 
         out = cv2.merge(planes)
     if fx.downscale < 1.0:
         small = (max(1, round(w * fx.downscale)), max(1, round(h * fx.downscale)))
-        out = cv2.resize(cv2.resize(out, small, interpolation=cv2.INTER_AREA), (w, h), interpolation=cv2.INTER_LINEAR)
+        # down to >= half size a bilinear sample is a 2x2 average, as good as (and 3x faster than) INTER_AREA
+        down = cv2.INTER_LINEAR if fx.downscale >= 0.5 else cv2.INTER_AREA
+        out = cv2.resize(cv2.resize(out, small, interpolation=down), (w, h), interpolation=cv2.INTER_LINEAR)
     if fx.recompress_quality > 0:
         ok, buf = cv2.imencode(".jpg", cv2.cvtColor(out, cv2.COLOR_RGB2BGR),
                                [cv2.IMWRITE_JPEG_QUALITY, int(fx.recompress_quality)])

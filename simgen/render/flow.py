@@ -61,7 +61,7 @@ class FlowField:
             uv1 = _project(cam, self.positions[t1, g])
             lut = np.zeros((self.positions.shape[1] + 1, 2), np.float32)  # indexed by geom id + 1
             lut[g + 1] = np.nan_to_num((uv1 - uv0) / dt)
-            bodies = lut[geom_map + 1]
+            bodies = np.take(lut, geom_map + 1, axis=0)  # (much faster than fancy indexing)
             flow = bodies if flow is None else cv2.add(flow, bodies)
         return flow if flow is not None else np.zeros(geom_map.shape + (2,), np.float32)
 
@@ -76,38 +76,34 @@ _RAYS: dict[tuple, np.ndarray] = {}
 
 
 def _rays(H: int, W: int, K: np.ndarray) -> np.ndarray:
-    """(3, H, W) float32 camera-frame direction of each pixel centre with z = 1 (cached per size and K)."""
+    """(H, W, 3) float32 camera-frame direction of each pixel centre with z = 1 (cached per size and K)."""
     key = (H, W, *np.round(K.ravel(), 9))
     r = _RAYS.get(key)
     if r is None:
         v, u = np.mgrid[0:H, 0:W].astype(np.float64) + 0.5
         y = (K[1, 2] - v) / K[1, 1]
         x = (u - K[0, 2] + K[0, 1] * y) / K[0, 0]
-        r = _RAYS[key] = np.stack([x, y, np.ones_like(x)]).astype(np.float32)
+        r = _RAYS[key] = np.ascontiguousarray(np.stack([x, y, np.ones_like(x)], axis=-1).astype(np.float32))
     return r
 
 
 def _camera_flow(cam: CameraPose, cam0: CameraPose, cam1: CameraPose, depth: np.ndarray, dt: float) -> np.ndarray:
     """Image velocity of the static world seen at each pixel while the camera moves from cam0 to cam1.
 
-    A pixel's camera-frame point p = z * ray is p_k = A_k ray z + b_k in camera k (A_k = R_k^T R,
-    b_k = R_k^T (t - t_k)), projected as in pedrec.geometry.project; float32, one pass per term."""
+    A pixel's camera-frame point p = z * ray is p_k = A_k p + b_k in camera k (A_k = R_k^T R,
+    b_k = R_k^T (t - t_k)); with P_k the projection of pedrec.geometry.project as a matrix on homogeneous
+    points, (u z_k, v z_k, z_k) = P_k (A_k p + b_k): one 3x4 transform per camera, float32."""
     H, W = depth.shape
-    rays = _rays(H, W, cam.K)
     z = np.clip(np.where(depth > 0, depth, FAR_M), 0.05, FAR_M).astype(np.float32) * np.float32(1000.0)  # mm
+    p = _rays(H, W, cam.K) * z[..., None]
     T = cam.cam_to_world_mm()
     uv = []
     for ck in (cam0, cam1):
         Tk = ck.cam_to_world_mm()
-        A = (Tk[:3, :3].T @ T[:3, :3]).astype(np.float32)
-        b = (Tk[:3, :3].T @ (T[:3, 3] - Tk[:3, 3])).astype(np.float32)
-        pk = [(A[i, 0] * rays[0] + A[i, 1] * rays[1] + A[i, 2]) * z + b[i] for i in range(3)]
-        zk = np.maximum(pk[2], np.float32(1.0))
+        A = Tk[:3, :3].T @ T[:3, :3]
+        b = Tk[:3, :3].T @ (T[:3, 3] - Tk[:3, 3])
         K = ck.K
-        my = -pk[1] / zk
-        u = np.float32(K[0, 0]) * pk[0] / zk + np.float32(K[0, 1]) * my + np.float32(K[0, 2])
-        v = np.float32(K[1, 1]) * my + np.float32(K[1, 2])
-        uv.append((u, v))
-    (u0, v0), (u1, v1) = uv
-    inv = np.float32(1.0 / dt)
-    return np.nan_to_num(np.stack([(u1 - u0) * inv, (v1 - v0) * inv], axis=-1))
+        P = np.array([[K[0, 0], -K[0, 1], K[0, 2]], [0.0, -K[1, 1], K[1, 2]], [0.0, 0.0, 1.0]])
+        q = cv2.transform(p, np.hstack([P @ A, (P @ b)[:, None]]).astype(np.float32))
+        uv.append(q[..., :2] / np.maximum(q[..., 2:], np.float32(1.0)))
+    return np.nan_to_num((uv[1] - uv[0]) * np.float32(1.0 / dt))
