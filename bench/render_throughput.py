@@ -5,7 +5,9 @@ pipeline_fps   labelled person-frames per second of render_shard (plan + retarge
 renderer_fps   the same person-frames per second when only drawing the same scenes with the same settings:
                compile each episode's model, create the renderer, pose every frame and render RGB,
                segmentation and depth (everything the labels need), one process
-ratio          pipeline_fps / renderer_fps (target >= 0.85)
+ratio          pipeline_fps / renderer_fps (target >= 0.8 with the camera effects and photos on)
+ratio_cpu      the same ratio in CPU seconds of this process (time.process_time), which other jobs on a shared
+               machine disturb far less than wall time
 two_process_speedup   time of 2 shards in one process / time of the same 2 shards in 2 processes (target >= 1.7)
 effects_ms_per_frame  camera effects (simgen.render.effects, motion blur included) per frame at the render size,
                       with every effect on at the top of its default range (photos and compositing are part of
@@ -40,7 +42,7 @@ def bare_render(cfg, seed: int, shard: int) -> int:
     from simgen.scenarios import plan_episode
 
     plans = [plan_episode(cfg, seed, shard, e) for e in range(cfg.episodes_per_shard)]  # not timed
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     frames = 0
     for plan in plans:
         model = build_scene(plan)
@@ -50,7 +52,7 @@ def bare_render(cfg, seed: int, shard: int) -> int:
                 pose_frame(model, data, plan, t)
                 r.render(data, CAMERA_NAME)
                 frames += 1
-    return frames, time.perf_counter() - t0
+    return frames, time.perf_counter() - t0, time.process_time() - c0
 
 
 def _shard_job(args) -> float:
@@ -103,15 +105,17 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         render_shard(cfg, args.seed, 3, os.path.join(tmp, "warm"))  # imports, caches, GL start-up
         # pipeline and bare renderer on the same two shards, interleaved to share the machine's noise
-        pipe_t = bare_t = 0.0
+        pipe_t = bare_t = pipe_cpu = bare_cpu = 0.0
         records = frames = 0
         for shard in (0, 1):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             info = render_shard(cfg, args.seed, shard, os.path.join(tmp, "pipe"))
             pipe_t += time.perf_counter() - t0
+            pipe_cpu += time.process_time() - c0
             records += info.records
-            n, dt = bare_render(cfg, args.seed, shard)
+            n, dt, cpu = bare_render(cfg, args.seed, shard)
             bare_t += dt
+            bare_cpu += cpu
             frames += n
         # two processes against one, on the same two shards
         ctx = mp.get_context("spawn")
@@ -133,6 +137,7 @@ def main(argv: list[str] | None = None) -> int:
         "pipeline_fps": records / pipe_t,
         "renderer_fps": records / bare_t,
         "ratio": bare_t / pipe_t,
+        "ratio_cpu": bare_cpu / pipe_cpu,
         "pipeline_frames_per_s": frames / pipe_t,
         "renderer_frames_per_s": frames / bare_t,
         "two_process_speedup": sequential / parallel,

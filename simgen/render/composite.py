@@ -202,15 +202,15 @@ class Backdrop:
             for z in FLAT_HEIGHTS_M:
                 top |= np.abs(h - z) < FLAT_TOL_M
             kind[ys[top], xs[top]] = FLAT
-        flat = kind == FLAT
+        flat = cv2.compare(kind, FLAT, cv2.CMP_EQ)
         gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-        hist = np.bincount(gray[flat], minlength=256)
+        hist = cv2.calcHist([gray], [0], flat, [256], [0, 256]).ravel()
         if not hist.sum():
             return None
         ref = int(np.searchsorted(np.cumsum(hist), LIT_PERCENTILE / 100.0 * hist.sum()))
         if ref <= 1:
             return None
-        dark = cv2.findNonZero((flat & (gray < ref)).view(np.uint8))
+        dark = cv2.findNonZero(cv2.bitwise_and(flat, cv2.compare(gray, ref, cv2.CMP_LT)))
         if dark is None:
             return None
         xs, ys = dark.reshape(-1, 2).T

@@ -177,11 +177,10 @@ def apply_effects(rgb: np.ndarray, fx: CameraEffects, flow_px_per_s: np.ndarray 
     out = img if img is not rgb else rgb.copy()
     if fx.chromatic_px > 0:  # lateral chromatic aberration: red scaled out, blue in, about the centre
         s = fx.chromatic_px / (0.5 * float(np.hypot(w, h)))
-        planes = list(cv2.split(out))
-        for c, k in ((0, 1 + s), (2, 1 - s)):
+        for c, k in ((0, 1 + s), (2, 1 - s)):  # (one plane at a time: cv2.split/merge cost more than the warps)
             m = np.float32([[k, 0, (1 - k) * (w - 1) / 2], [0, k, (1 - k) * (h - 1) / 2]])
-            planes[c] = cv2.warpAffine(planes[c], m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT)
-        out = cv2.merge(planes)
+            out[..., c] = cv2.warpAffine(np.ascontiguousarray(out[..., c]), m, (w, h), flags=cv2.INTER_LINEAR,
+                                         borderMode=cv2.BORDER_REFLECT)
     if fx.downscale < 1.0:
         small = (max(1, round(w * fx.downscale)), max(1, round(h * fx.downscale)))
         # down to >= half size a bilinear sample is a 2x2 average, as good as (and 3x faster than) INTER_AREA
