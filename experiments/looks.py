@@ -1,6 +1,6 @@
 """The picture of docs/rendering.md: the same scenes in the old look and in the new look (docs/images/looks.jpg).
 
-One row per scenario (circle, rom, c01), three episodes each (seeds 1, 2, 3: the first frame of shard 0's first
+One row per scenario (circle, rom, c01), three episodes each (seeds 3, 6, 7: the first frame of shard 0's first
 episode), each as a pair: the old look (no photo, the old fixed light, no camera effects, no buildings, the old
 props) and the new look (the scenario's defaults; the tile says which photo mode the episode drew).
     MUJOCO_GL=egl python experiments/looks.py [--out docs/images/looks.jpg] [--width 320] [--height 240]
@@ -20,7 +20,7 @@ import h5py
 import numpy as np
 
 SCENARIOS = ("circle", "rom", "c01")
-SEEDS = (1, 2, 3)
+SEEDS = (3, 6, 7)  # one world and two backdrop episodes in each row, with people in view
 #: The props of each scenario before the new street furniture.
 OLD_PROPS = {"circle": "{tree: 3, pole: 3, bin: 2}", "rom": "{}",
              "c01": "{car: 8, pole: 6, bin: 3, tree: 4, hydrant: 2}"}
