@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import cv2
 import mujoco
 import numpy as np
 
@@ -46,25 +47,23 @@ class FlowField:
         return t0, t1, float(dt)
 
     def frame(self, t: int, geom_map: np.ndarray, depth: np.ndarray) -> np.ndarray:
-        """(H, W, 2) image velocity in px/s of frame `t` given its geom-id map and depth map (m)."""
+        """(H, W, 2) image velocity in px/s of frame `t` given its geom-id map (-1: no geom) and depth map (m)."""
         t0, t1, dt = self._span(t)
-        H, W = geom_map.shape
-        flow = np.zeros((H, W, 2), np.float32)
         if dt <= 0:
-            return flow
+            return np.zeros(geom_map.shape + (2,), np.float32)
         cam = self.plan.cameras[t]
+        flow = None
+        if self.plan.camera_continuous:
+            flow = _camera_flow(cam, self.plan.cameras[t0], self.plan.cameras[t1], depth, dt)
         g = np.flatnonzero(self.moving)
         if g.size:
             uv0 = _project(cam, self.positions[t0, g])
             uv1 = _project(cam, self.positions[t1, g])
-            lut = np.zeros((geom_map.max(initial=-1) + 2, 2), np.float32)
-            vel = np.nan_to_num((uv1 - uv0) / dt).astype(np.float32)
-            keep = g < lut.shape[0] - 1
-            lut[g[keep] + 1] = vel[keep]
-            flow += lut[np.clip(geom_map, -1, lut.shape[0] - 2) + 1]
-        if self.plan.camera_continuous:
-            flow += _camera_flow(cam, self.plan.cameras[t0], self.plan.cameras[t1], depth, dt)
-        return flow
+            lut = np.zeros((self.positions.shape[1] + 1, 2), np.float32)  # indexed by geom id + 1
+            lut[g + 1] = np.nan_to_num((uv1 - uv0) / dt)
+            bodies = np.take(lut, geom_map + 1, axis=0)  # (much faster than fancy indexing)
+            flow = bodies if flow is None else cv2.add(flow, bodies)
+        return flow if flow is not None else np.zeros(geom_map.shape + (2,), np.float32)
 
 
 def _project(cam: CameraPose, world_m: np.ndarray) -> np.ndarray:
@@ -73,17 +72,38 @@ def _project(cam: CameraPose, world_m: np.ndarray) -> np.ndarray:
     return project(pc, cam.K)
 
 
+_RAYS: dict[tuple, np.ndarray] = {}
+
+
+def _rays(H: int, W: int, K: np.ndarray) -> np.ndarray:
+    """(H, W, 3) float32 camera-frame direction of each pixel centre with z = 1 (cached per size and K)."""
+    key = (H, W, *np.round(K.ravel(), 9))
+    r = _RAYS.get(key)
+    if r is None:
+        v, u = np.mgrid[0:H, 0:W].astype(np.float64) + 0.5
+        y = (K[1, 2] - v) / K[1, 1]
+        x = (u - K[0, 2] + K[0, 1] * y) / K[0, 0]
+        r = _RAYS[key] = np.ascontiguousarray(np.stack([x, y, np.ones_like(x)], axis=-1).astype(np.float32))
+    return r
+
+
 def _camera_flow(cam: CameraPose, cam0: CameraPose, cam1: CameraPose, depth: np.ndarray, dt: float) -> np.ndarray:
-    """Image velocity of the static world seen at each pixel while the camera moves from cam0 to cam1."""
+    """Image velocity of the static world seen at each pixel while the camera moves from cam0 to cam1.
+
+    A pixel's camera-frame point p = z * ray is p_k = A_k p + b_k in camera k (A_k = R_k^T R,
+    b_k = R_k^T (t - t_k)); with P_k the projection of pedrec.geometry.project as a matrix on homogeneous
+    points, (u z_k, v z_k, z_k) = P_k (A_k p + b_k): one 3x4 transform per camera, float32."""
     H, W = depth.shape
-    K = cam.K
-    v, u = np.mgrid[0:H, 0:W].astype(np.float64)
-    u += 0.5
-    v += 0.5
-    z = np.clip(np.where(depth > 0, depth, FAR_M), 0.05, FAR_M).astype(np.float64) * 1000.0  # mm
-    pc = np.stack([(u - K[0, 2]) * z / K[0, 0], (K[1, 2] - v) * z / K[1, 1], z], axis=-1).reshape(-1, 3)
+    z = np.clip(np.where(depth > 0, depth, FAR_M), 0.05, FAR_M).astype(np.float32) * np.float32(1000.0)  # mm
+    p = _rays(H, W, cam.K) * z[..., None]
     T = cam.cam_to_world_mm()
-    world_m = (pc @ T[:3, :3].T + T[:3, 3]) / 1000.0
-    uv0 = _project(cam0, world_m)
-    uv1 = _project(cam1, world_m)
-    return np.nan_to_num((uv1 - uv0) / dt).reshape(H, W, 2).astype(np.float32)
+    uv = []
+    for ck in (cam0, cam1):
+        Tk = ck.cam_to_world_mm()
+        A = Tk[:3, :3].T @ T[:3, :3]
+        b = Tk[:3, :3].T @ (T[:3, 3] - Tk[:3, 3])
+        K = ck.K
+        P = np.array([[K[0, 0], -K[0, 1], K[0, 2]], [0.0, -K[1, 1], K[1, 2]], [0.0, 0.0, 1.0]])
+        q = cv2.transform(p, np.hstack([P @ A, (P @ b)[:, None]]).astype(np.float32))
+        uv.append(q[..., :2] / np.maximum(q[..., 2:], np.float32(1.0)))
+    return np.nan_to_num((uv[1] - uv[0]) * np.float32(1.0 / dt))
