@@ -105,3 +105,41 @@ def atomic_write_json(path: str | os.PathLike, obj: Any, *, nan_as_null: bool = 
     if nan_as_null:
         obj, dumps_kwargs["allow_nan"] = finite_json(obj), False
     return atomic_write(path, json.dumps(obj, **dumps_kwargs) + "\n")
+
+
+def _existing_ancestor(path: Path) -> Path:
+    for p in path.parents:
+        if p.exists():
+            return p
+    return Path(".")
+
+
+def check_output_dir(path: str | os.PathLike, what: str = "output folder") -> Path:
+    """Check, before any work, that `path` can be (or is) a folder to write into; InputError naming it if not."""
+    from pedrec.errors import InputError
+
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise InputError(f"{p}: is an existing file, expected a folder for the {what}", path=p)
+    if not p.exists():
+        parent = _existing_ancestor(p)
+        if not parent.is_dir():
+            raise InputError(f"{parent}: is a file, so the {what} {p} cannot be created there", path=parent)
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise InputError(f"{parent}: not writable, so the {what} {p} cannot be created there", path=parent)
+    elif not os.access(p, os.W_OK | os.X_OK):
+        raise InputError(f"{p}: the {what} is not writable", path=p)
+    return p
+
+
+def check_output_file(path: str | os.PathLike, what: str = "output file") -> Path:
+    """Check, before any work, that a file can be written at `path` (not a folder, its folder creatable)."""
+    from pedrec.errors import InputError
+
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(f"{p}: is a folder, expected a file name for the {what}", path=p)
+    if str(path).endswith(("/", os.sep)):
+        raise InputError(f"{p}: names a folder, expected a file name for the {what}", path=p)
+    check_output_dir(p.parent, f"folder of the {what}")
+    return p

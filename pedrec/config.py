@@ -18,16 +18,18 @@ from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_
 
 import yaml
 
+from pedrec.errors import InputError
+
 T = TypeVar("T")
 INHERIT_KEY = "inherit"
 
 
-class ConfigError(ValueError):
+class ConfigError(InputError):
     """A config problem; the message starts with the source file and the dotted key path."""
 
     def __init__(self, source: str, key: str, message: str):
         self.source, self.key = source, key
-        super().__init__(f"{source}: {key or '<root>'}: {message}")
+        super().__init__(f"{source}: {key or '<root>'}: {message}", path=source)
 
 
 # --- loading ----------------------------------------------------------------------------------
@@ -37,7 +39,7 @@ def read_yaml(path: str | os.PathLike) -> dict:
     """Read a YAML mapping with yaml.safe_load; errors name the file (and line for syntax errors)."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"config file not found: {path}")
+        raise FileNotFoundError(f"{path}: config file not found")
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:

@@ -76,7 +76,7 @@ def load_boxes(path: str | os.PathLike) -> BoxTable:
     """Read a boxes file in one of the formats of the module doc."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"boxes file not found: {path}")
+        raise FileNotFoundError(f"{path}: boxes file not found")
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
@@ -174,7 +174,7 @@ def _input_files(path: Path) -> list[Path]:
         if path.suffix.lower() not in IMAGE_SUFFIXES + VIDEO_SUFFIXES:
             raise ValueError(f"{path}: not an image or video file ({', '.join(IMAGE_SUFFIXES + VIDEO_SUFFIXES)})")
         return [path]
-    raise FileNotFoundError(f"input not found: {path}")
+    raise FileNotFoundError(f"{path}: input not found")
 
 
 def _video_frames(path: Path) -> Iterator[tuple[int, np.ndarray, float]]:

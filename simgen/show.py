@@ -13,7 +13,6 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 from pedrec.atomic import atomic_write
@@ -61,8 +60,7 @@ def frame_records(reader: DatasetReader, index: int) -> list[int]:
         raise ValueError(f"record index {index} out of range: {reader.root} has {n} records (0..{n - 1})")
     shard, local = reader.locate(index)
     offset = sum(s.records for s in reader.shards[:shard])
-    with h5py.File(reader.root / reader.shards[shard].name, "r") as f:
-        frames = f["persons/frame"][()]
+    frames = reader.shard_field(shard, "persons/frame")
     return [offset + int(i) for i in np.flatnonzero(frames == frames[local])]
 
 

@@ -22,7 +22,7 @@ class ImageFile:
 
     def __call__(self) -> np.ndarray:
         if not self.path.is_file():
-            raise FileNotFoundError(f"image file not found: {self.path}")
+            raise FileNotFoundError(f"{self.path}: image file not found")
         bgr = cv2.imread(str(self.path), cv2.IMREAD_COLOR)
         if bgr is None:
             raise ValueError(f"cannot decode image file: {self.path}")
@@ -42,7 +42,7 @@ def require_file(path: str | Path, what: str) -> Path:
     """Return `path` as a Path; raise FileNotFoundError naming `what` when it is not a file."""
     p = Path(path)
     if not p.is_file():
-        raise FileNotFoundError(f"{what} not found: {p}")
+        raise FileNotFoundError(f"{p}: {what} not found")
     return p
 
 
@@ -50,7 +50,7 @@ def require_dir(path: str | Path, what: str) -> Path:
     """Return `path` as a Path; raise FileNotFoundError naming `what` when it is not a directory."""
     p = Path(path)
     if not p.is_dir():
-        raise FileNotFoundError(f"{what} not found (expected a directory): {p}")
+        raise FileNotFoundError(f"{p}: {what} not found (expected a directory)")
     return p
 
 

@@ -208,11 +208,11 @@ class H36M(SampleList):
             root = path
             npz = root / "annotation_body3d" / f"fps{fps}" / f"h36m_{split}.npz"
             if not npz.is_file():
-                raise FileNotFoundError(f"H36M annotation file not found: {npz} (split {split!r}, fps {fps})")
+                raise FileNotFoundError(f"{npz}: H36M annotation file not found (split {split!r}, fps {fps})")
         elif path.is_file():
             npz, root = path, path.parent.parent.parent
         else:
-            raise FileNotFoundError(f"H36M annotation file or root folder not found: {path}")
+            raise FileNotFoundError(f"{path}: H36M annotation file or root folder not found")
         images = root / "images" if (root / "images").is_dir() else npz.parent
         cameras = root / "annotation_body3d" / "cameras.pkl"
         return cls(npz, images, cameras_file=cameras if cameras.is_file() else None, **kwargs)

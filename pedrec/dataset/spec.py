@@ -52,7 +52,7 @@ def detect_kind(path: Path) -> str:
             "or give a PedRec dataset directory"
         )
     if not path.is_file():
-        raise FileNotFoundError(f"dataset not found: {path}")
+        raise FileNotFoundError(f"{path}: dataset not found")
     if path.suffix.lower() != ".json":
         raise ValueError(f"{path}: cannot tell the dataset kind; prefix it with one of {', '.join(KIND_NAMES)}")
     with open(path, encoding="utf-8", errors="replace") as f:

@@ -12,6 +12,7 @@ import numpy as np
 from pedrec.dataset.fields import FIELDS, FieldSpec
 from pedrec.dataset.reader import load_manifest
 from pedrec.dataset.writer import sha256_file
+from pedrec.errors import InputError
 from pedrec.geometry import angular_error, direction_to_angles, project, root_relative
 
 PROJECTION_TOL_PX = 0.01
@@ -20,7 +21,7 @@ UNIT_TOL = 1e-4
 HIP_REL_TOL_MM = 0.01
 
 
-class ValidationError(ValueError):
+class ValidationError(InputError):
     """A dataset violation; `str()` names the shard, record (or frame) and field."""
 
     def __init__(self, shard: str, field: str, message: str, record: int | None = None, frame: int | None = None):

@@ -125,7 +125,7 @@ def sim2real_check(
     coco_json, persons = data / "coco_sample" / "test_coco.json", data / "real_persons" / "persons.json"
     for p in (coco_json, persons):
         if not p.is_file():
-            raise FileNotFoundError(f"sim-to-real data not found: {p}")
+            raise FileNotFoundError(f"{p}: sim-to-real data not found")
     result = real_2d_metrics(predictor, coco_json, coco_json.parent, persons, flip_test, batch_size)
     sheet = orientation_contact_sheet(predictor, persons, out / "real_persons_orientation.png", flip_test, batch_size)
     result["contact_sheet"] = sheet["path"]

@@ -8,6 +8,9 @@ scheduler and RNG states). Files written before ``orientation_frame`` was a mode
 
 from __future__ import annotations
 
+import re
+import warnings
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +18,7 @@ import torch
 from torch import nn
 
 from pedrec.atomic import atomic_open
+from pedrec.errors import InputError
 from pedrec.nn.config import ModelConfig
 
 FORMAT = "pedrec-checkpoint"
@@ -84,23 +88,135 @@ def upgrade_legacy(data: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
-def read(path: str | Path, map_location: str | torch.device = "cpu") -> dict[str, Any]:
-    """Read and check a checkpoint file (weights only); raises ValueError naming the file."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"checkpoint not found: {path}")
+def _pickle_globals(data: bytes) -> list[str]:
+    """The module.name globals a raw pickle would import, found without unpickling (pickletools only)."""
+    import pickletools
+
+    names: list[str] = []
+    strings: list[str] = []
     try:
-        data = torch.load(path, map_location=map_location, weights_only=True)
-    except Exception as exc:
-        raise ValueError(f"{path}: not a readable weights-only checkpoint ({exc})") from exc
+        for op, arg, _ in pickletools.genops(data):
+            if op.name == "GLOBAL" and isinstance(arg, str):
+                names.append(arg.replace(" ", "."))
+            elif op.name == "STACK_GLOBAL" and len(strings) >= 2:
+                names.append(f"{strings[-2]}.{strings[-1]}")
+            elif isinstance(arg, str):
+                strings.append(arg)
+    except Exception:  # noqa: BLE001 - garbage after the part that parsed; what was found is enough
+        pass
+    return names
+
+
+def _load_problem(path: Path, exc: BaseException) -> str:
+    """One short line saying why torch.load(weights_only=True) refused or failed on `path`."""
+    text = str(exc)
+    found = re.search(r"(?:unsupported GLOBAL|Unsupported global: GLOBAL) ([\w.]+)", text)
+    if found:
+        return f"refused: the file holds code, not only weights ({found.group(1)})"
+    if not zipfile.is_zipfile(path):
+        try:
+            globals_ = _pickle_globals(path.read_bytes()[: 1 << 20])
+        except OSError:
+            globals_ = []
+        if globals_:
+            return f"refused: the file holds code, not only weights ({globals_[0]})"
+    operand = re.search(r"Unsupported operand (\d+)", text)
+    if operand:
+        return f"not a readable checkpoint: corrupt or not a torch file (pickle opcode {operand.group(1)})"
+    if isinstance(exc, EOFError) or path.stat().st_size == 0:
+        return "not a readable checkpoint: the file is empty or truncated"
+    if "PytorchStreamReader" in text or "zip archive" in text:
+        reason = re.search(r"zip archive: ([^.]+)", text)
+        return f"not a readable checkpoint: truncated or corrupt ({reason.group(1) if reason else 'torch archive'})"
+    first = text.strip().splitlines()[0][:100] if text.strip() else ""
+    return f"not a readable checkpoint: not a torch file ({type(exc).__name__}{': ' + first if first else ''})"
+
+
+def torch_load(path: str | Path, map_location: str | torch.device = "cpu", what: str = "checkpoint") -> Any:
+    """``torch.load(path, weights_only=True)``, with one-line errors naming the file (the library's own text
+    goes in the error's ``detail``, shown under ``--verbose``). Nothing in the file is ever executed."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory, expected a {what} file", path=path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: {what} not found")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # e.g. torch's note on a pickle protocol it does not expect
+            return torch.load(path, map_location=map_location, weights_only=True)
+    except OSError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - any failure of the weights-only unpickler is bad input
+        raise InputError(f"{path}: {_load_problem(path, exc)}", detail=str(exc), path=path) from None
+
+
+def read(path: str | Path, map_location: str | torch.device = "cpu") -> dict[str, Any]:
+    """Read and check a checkpoint file (weights only); raises InputError naming the file."""
+    path = Path(path)
+    data = torch_load(path, map_location)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise ValueError(f"{path}: not a {FORMAT} file")
+        plain = isinstance(data, dict) and bool(data) and all(isinstance(v, torch.Tensor) for v in data.values())
+        hint = " (a plain state dict: give such weights as model.pretrained)" if plain else ""
+        raise InputError(f"{path}: not a {FORMAT} file{hint}", path=path)
     if data.get("version") != VERSION:
-        raise ValueError(f"{path}: unsupported checkpoint version {data.get('version')!r} (expected {VERSION})")
+        raise InputError(f"{path}: unsupported checkpoint version {data.get('version')!r} (expected {VERSION})",
+                         path=path)
     for key in ("model_config", "model_state", "extra"):
         if not isinstance(data.get(key), dict):
-            raise ValueError(f"{path}: checkpoint key {key!r} is missing or not a dict")
+            raise InputError(f"{path}: checkpoint key {key!r} is missing or not a dict", path=path)
     return upgrade_legacy(data)
+
+
+def config_differences(a: dict[str, Any], b: dict[str, Any]) -> list[str]:
+    """``"key a vs b"`` for each model-config key whose values differ (a: the checkpoint's, b: this one)."""
+    keys = [k for k in dict.fromkeys([*a, *b]) if a.get(k) != b.get(k)]
+    return [f"{k} {a.get(k)!r} vs {b.get(k)!r}" for k in keys]
+
+
+def load_weights(model: nn.Module, state: Any, path: str | Path, saved_config: dict[str, Any] | None = None) -> None:
+    """``model.load_state_dict(state)`` (strict), or an InputError in one line: how many keys are missing,
+    unexpected or of another shape, the first of them and, when `saved_config` (the file's model config)
+    differs from the model's, how. The full key lists go in the error's detail."""
+    path = Path(path)
+    if not isinstance(state, dict):
+        raise InputError(f"{path}: weights must be a mapping of names to tensors (got {type(state).__name__})",
+                         path=path)
+    own = model.state_dict()
+    not_tensors = [k for k, v in state.items() if not isinstance(v, torch.Tensor)]
+    if not_tensors:
+        raise InputError(f"{path}: {len(not_tensors)} weights are not tensors (first: {not_tensors[0]!r})",
+                         path=path)
+    missing = [k for k in own if k not in state]
+    unexpected = [k for k in state if k not in own]
+    reshaped = [k for k in own if k in state and tuple(state[k].shape) != tuple(own[k].shape)]
+    if missing or unexpected or reshaped:
+        counts = f"{len(missing)} missing, {len(unexpected)} unexpected keys"
+        if reshaped:
+            counts += f", {len(reshaped)} of another shape"
+        if missing:
+            first = f"first missing: {missing[0]}"
+        elif reshaped:
+            k = reshaped[0]
+            first = f"first of another shape: {k} {tuple(state[k].shape)} vs {tuple(own[k].shape)}"
+        else:
+            first = f"first unexpected: {unexpected[0]}"
+        msg = f"{path}: weights do not fit the config: {counts} ({first})"
+        mine = getattr(getattr(model, "config", None), "to_dict", dict)()
+        diffs = config_differences(saved_config, mine) if saved_config is not None and mine else []
+        if diffs:
+            msg += f"; the checkpoint's config says {diffs[0].replace(' vs ', ', this one ')}"
+            if len(diffs) > 1:
+                msg += f" (+{len(diffs) - 1} more differences)"
+        detail = "\n".join([f"missing ({len(missing)}): {', '.join(missing)}",
+                             f"unexpected ({len(unexpected)}): {', '.join(unexpected)}",
+                             f"other shape ({len(reshaped)}): {', '.join(reshaped)}",
+                             *(f"config differs: {d}" for d in diffs)])
+        raise InputError(msg, detail=detail, path=path)
+    try:
+        model.load_state_dict(state)
+    except RuntimeError as exc:
+        raise InputError(f"{path}: weights do not fit the config ({str(exc).strip().splitlines()[-1][:120]})",
+                         detail=str(exc), path=path) from None
 
 
 def load(path: str | Path, map_location: str | torch.device = "cpu") -> tuple[nn.Module, dict[str, Any]]:
@@ -111,11 +227,8 @@ def load(path: str | Path, map_location: str | torch.device = "cpu") -> tuple[nn
     try:
         config = ModelConfig.from_dict(data["model_config"])
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{path}: bad model_config: {exc}") from exc
+        raise InputError(f"{path}: bad model_config: {exc}", path=path) from None
     model = PedRecNet(config)
-    try:
-        model.load_state_dict(data["model_state"])
-    except RuntimeError as exc:
-        raise ValueError(f"{path}: weights do not fit the model config: {exc}") from exc
+    load_weights(model, data["model_state"], path)
     model.to(map_location).eval()
     return model, data["extra"]

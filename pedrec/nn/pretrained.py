@@ -9,6 +9,8 @@ from pathlib import Path
 import torch
 from torch import nn
 
+from pedrec.errors import InputError
+
 _BACKBONE_PREFIXES = ("conv1.", "bn1.", "layer1.", "layer2.", "layer3.", "layer4.")
 # Simple-Baselines deconv_layers: (ConvT, BN, ReLU) x 3 -> our two shared blocks and both heads' third block.
 _SIMPLE_BASELINES_DECONV = {
@@ -46,19 +48,16 @@ class LoadReport:
 
 def read_state_dict(path: str | Path) -> dict[str, torch.Tensor]:
     """Read a state dict with ``torch.load(weights_only=True)``; unwraps {"state_dict": ...} and "module."."""
+    from pedrec.nn.checkpoint import torch_load
+
     path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"pretrained weights file not found: {path}")
-    try:
-        data = torch.load(path, map_location="cpu", weights_only=True)
-    except Exception as exc:  # a pickle with arbitrary objects, a truncated file, ...
-        raise ValueError(f"{path}: cannot read as a weights-only torch state dict ({exc})") from exc
+    data = torch_load(path, what="pretrained weights")
     for key in ("state_dict", "model_state", "model"):
         if isinstance(data, dict) and isinstance(data.get(key), dict):
             data = data[key]
             break
     if not isinstance(data, dict) or not all(isinstance(v, torch.Tensor) for v in data.values()):
-        raise ValueError(f"{path}: not a state dict (a mapping of names to tensors)")
+        raise InputError(f"{path}: not a state dict (a mapping of names to tensors)", path=path)
     out: dict[str, torch.Tensor] = {}
     for k, v in data.items():
         out[k[len("module.") :] if k.startswith("module.") else k] = v

@@ -121,5 +121,8 @@ def lr_find(cfg: TrainConfig, out_dir: str | Path | None = None, log: Callable[[
         js = atomic_write(trainer.out / "lr_find.json", json.dumps(record, indent=1) + "\n")
         log(f"lr_find: {len(out_lrs)} steps, suggested lr {suggestion}; wrote {png}")
         return LrFindResult(out_lrs, losses, smoothed, suggestion, png, js)
+    except BaseException:
+        trainer.discard_unfinished()  # a failed range test leaves no folder behind
+        raise
     finally:
         trainer.close()

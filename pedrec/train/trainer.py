@@ -10,6 +10,8 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+import os
+import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -19,9 +21,10 @@ import numpy as np
 import torch
 from torch import nn
 
-from pedrec.atomic import atomic_write
+from pedrec.atomic import atomic_write, check_output_dir
 from pedrec.codecs import decode_joints_2d, decode_joints_3d, decode_orientation
 from pedrec.config import dump_yaml, to_dict
+from pedrec.errors import InputError, one_line
 from pedrec.eval.decode import Predictions
 from pedrec.eval.labels import GroundTruth
 from pedrec.eval.summary import metrics_dict
@@ -80,6 +83,11 @@ class Trainer:
                  stop_after: int | None = None, log: Callable[[str], None] = print) -> None:
         self.cfg = cfg
         self.out = Path(out_dir or cfg.out)
+        self.resume = resume
+        self._created: Path | None = None  # the topmost folder this call created for the run
+        self._before: set[str] = set()  # what the run folder held before this call
+        self._saved = False  # a checkpoint was written by this call
+        check_output_dir(self.out, "run folder")  # before any work
         self.stop_after = stop_after  # stop after this many epochs in this call (tests, time-boxing)
         self.log = log
         if cfg.threads:
@@ -95,10 +103,7 @@ class Trainer:
         self.model = build_model(self.model_config)
         if cfg.init_checkpoint:
             data = model_checkpoint.read(cfg.init_checkpoint)
-            try:
-                self.model.load_state_dict(data["model_state"])
-            except RuntimeError as exc:
-                raise ValueError(f"init_checkpoint {cfg.init_checkpoint}: weights do not fit: {exc}") from None
+            model_checkpoint.load_weights(self.model, data["model_state"], cfg.init_checkpoint, data["model_config"])
         self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
         mf = torch.channels_last if cfg.channels_last else torch.contiguous_format
         self.model.to(self.device, memory_format=mf)
@@ -127,18 +132,65 @@ class Trainer:
         if resume:
             self._resume()
         elif self.dist.is_main:
-            self.out.mkdir(parents=True, exist_ok=True)
-            atomic_write(self.out / "config.yaml", dump_yaml(cfg))
+            self._start_run_folder()
+
+    # --- the run folder ---------------------------------------------------------------------------
+    def _start_run_folder(self) -> None:
+        """Create the run folder and write config.yaml, once the inputs have opened; remember what existed, so
+        that a run failing before its first checkpoint can be taken back (:meth:`discard_unfinished`)."""
+        top = None
+        for p in (self.out, *self.out.parents):
+            if p.exists():
+                break
+            top = p
+        self._created = top
+        self._before = set(os.listdir(self.out)) if self.out.is_dir() else set()
+        self.out.mkdir(parents=True, exist_ok=True)
+        atomic_write(self.out / "config.yaml", dump_yaml(self.cfg))
+
+    def discard_unfinished(self) -> None:
+        """Remove what this call wrote when it fails before its first checkpoint: nothing is resumable then, and
+        a folder with config.yaml alone would look like a run. A run with a checkpoint stays (resumable)."""
+        if self.resume or self._saved or not self.dist.is_main:
+            return
+        if self._tb is not None:
+            self._tb.close()
+            self._tb = None
+        if self._created is not None:
+            shutil.rmtree(self._created, ignore_errors=True)
+        elif self.out.is_dir():
+            for name in set(os.listdir(self.out)) - self._before:
+                p = self.out / name
+                if p.is_dir() and not p.is_symlink():
+                    shutil.rmtree(p, ignore_errors=True)
+                else:
+                    p.unlink(missing_ok=True)
 
     # --- state ------------------------------------------------------------------------------------
     def _resume(self) -> None:
         path = self.out / "last.pt"
         data = read_train_state(path)
+        try:
+            self._restore(path, data)
+        except InputError:
+            raise
+        except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as exc:
+            what = f"missing {exc.args[0]!r}" if isinstance(exc, KeyError) and exc.args else one_line(exc)[:120]
+            raise InputError(f"{path}: not a usable training state ({what})", detail=str(exc), path=path) from None
+        self.log(f"resumed from {path} at epoch {self.start_epoch}")
+
+    def _restore(self, path: Path, data: dict[str, Any]) -> None:
         extra = data["extra"]
+        if not isinstance(extra.get("config"), dict):
+            raise InputError(f"{path}: the training state holds no config", path=path)
         saved_model = extra["config"].get("model")
         if saved_model != to_dict(self.cfg.model):
-            raise ValueError(f"{path}: the checkpoint's model config differs from the config given for --resume")
-        self.model.load_state_dict(data["model_state"])
+            diffs = model_checkpoint.config_differences(saved_model if isinstance(saved_model, dict) else {},
+                                                        to_dict(self.cfg.model))
+            first = f" ({diffs[0].replace(' vs ', ' there, ')} here)" if diffs else ""
+            raise InputError(f"{path}: the checkpoint's model config differs from the config given for --resume"
+                             f"{first}", path=path)
+        model_checkpoint.load_weights(self.model, data["model_state"], path, data["model_config"])
         self.loss.load_state_dict(extra["loss"])
         self.optimizer.load_state_dict(extra["optimizer"])
         if self.scaler is not None and extra.get("scaler"):
@@ -152,7 +204,6 @@ class Trainer:
                 self._enter_phase(plan)
                 self.scheduler.load_state_dict(extra["scheduler"])
         set_rng_state(extra["rng"])
-        self.log(f"resumed from {path} at epoch {self.start_epoch}")
 
     def _save(self, next_epoch: int, best: bool) -> None:
         if not self.dist.is_main:
@@ -160,6 +211,7 @@ class Trainer:
         kw = dict(epoch=next_epoch, optimizer=self.optimizer, scheduler=self.scheduler, loss=self.loss,
                   config=to_dict(self.cfg), history=self.history, scaler=self.scaler)
         save_train_state(self.out / "last.pt", self.model, self.model_config, **kw)
+        self._saved = True
         if self.cfg.keep_epoch_checkpoints:
             save_train_state(self.out / f"epoch_{next_epoch - 1:03d}.pt", self.model, self.model_config, **kw)
         if best:
@@ -389,5 +441,8 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, resume: bool = Fa
     trainer = Trainer(cfg, out_dir, resume, stop_after, log)
     try:
         return trainer.fit()
+    except BaseException:
+        trainer.discard_unfinished()
+        raise
     finally:
         trainer.close()

@@ -14,7 +14,6 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 from pedrec.atomic import atomic_write
@@ -174,12 +173,13 @@ def build_coco(reader: DatasetReader, file_names: list[str]) -> dict:
 def _file_names(reader: DatasetReader) -> list[str]:
     """Image file name per global frame, with the extension of the stored encoding."""
     names = []
-    for s in reader.shards:
-        with h5py.File(reader.root / s.name, "r") as f:
-            images = f["frames/image"]
-            for local in range(s.frames):
-                ext = image_extension(bytes(images[local][:8]))
-                names.append(f"{len(names):08d}{ext}")
+    for shard, s in enumerate(reader.shards):
+        for local in range(s.frames):
+            try:
+                ext = image_extension(reader.encoded_image(shard, local)[:8])
+            except ValueError as exc:
+                raise ValueError(f"{reader.root / s.name}: frame {local}: {exc}") from None
+            names.append(f"{len(names):08d}{ext}")
     return names
 
 
@@ -187,12 +187,10 @@ def _write_images(reader: DatasetReader, images_dir: Path, file_names: list[str]
     """Write every frame's encoded image (its stored PNG/JPEG bytes, unchanged) into `images_dir`."""
     locations = frame_locations(reader)
     written = 0
-    for shard, s in enumerate(reader.shards):
-        with h5py.File(reader.root / s.name, "r") as f:
-            images = f["frames/image"]
-            for g in np.flatnonzero(locations[:, 0] == shard):
-                atomic_write(images_dir / file_names[g], images[int(locations[g, 1])].tobytes())
-                written += 1
+    for shard in range(len(reader.shards)):
+        for g in np.flatnonzero(locations[:, 0] == shard):
+            atomic_write(images_dir / file_names[g], reader.encoded_image(shard, int(locations[g, 1])))
+            written += 1
     return written
 
 
@@ -209,6 +207,8 @@ def export_coco(
     """
     reader = open_dataset(root)
     try:
+        if reader.num_frames == 0:
+            raise ValueError(f"{reader.root}: the dataset has no frames; nothing to export")
         out_path = Path(out) if out is not None else reader.root / DEFAULT_JSON
         img_dir = Path(images_dir) if images_dir is not None else reader.root / DEFAULT_IMAGES
         names = _file_names(reader)

@@ -14,7 +14,7 @@ def open_dataset(root: str | os.PathLike) -> DatasetReader:
     """A reader for the dataset directory `root`; FileNotFoundError names a missing directory or manifest."""
     path = Path(root)
     if not path.is_dir():
-        raise FileNotFoundError(f"dataset directory not found: {path}")
+        raise FileNotFoundError(f"{path}: dataset directory not found")
     return DatasetReader(path)
 
 

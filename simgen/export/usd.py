@@ -76,10 +76,14 @@ def joint_paths() -> list[str]:
     return paths
 
 
-def dataset_fps(manifest: dict) -> float:
-    """The frame rate frame_index counts at: manifest config 'fps' when present and positive, else 30."""
+def dataset_fps(manifest: dict, source: str | os.PathLike = "manifest.json") -> float:
+    """The frame rate frame_index counts at: manifest config 'fps' when present, else 30."""
     fps = (manifest.get("config") or {}).get("fps")
-    return float(fps) if isinstance(fps, (int, float)) and fps > 0 else DEFAULT_FPS
+    if fps is None:
+        return DEFAULT_FPS
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0 < fps < float("inf"):
+        raise ValueError(f"{source}: config.fps must be a positive number (got {fps!r})")
+    return float(fps)
 
 
 def camera_to_world_m(cam_to_world_mm: np.ndarray) -> np.ndarray:
@@ -130,7 +134,7 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
     reader = open_dataset(root)
     try:
         frames = _scene_frames(reader, int(scene_id))
-        fps = dataset_fps(reader.manifest)
+        fps = dataset_fps(reader.manifest, reader.root / "manifest.json")
         frame_index = reader.read_field("frames/frame_index")[frames].astype(np.int64)
         if len(np.unique(frame_index)) != len(frame_index):
             raise ValueError(f"{reader.root}: scene {scene_id} has repeated frame_index values")
