@@ -143,3 +143,40 @@ def check_output_file(path: str | os.PathLike, what: str = "output file") -> Pat
         raise InputError(f"{p}: names a folder, expected a file name for the {what}", path=p)
     check_output_dir(p.parent, f"folder of the {what}")
     return p
+
+
+@contextmanager
+def atomic_dir(path: str | os.PathLike) -> Iterator[Path]:
+    """Yield a temporary folder for outputs that become `path` when the block ends without an error.
+
+    The temporary folder sits in the nearest existing folder above `path` (same file system, so the final
+    step is a rename). If `path` already exists, the new files are moved into it, replacing files of the
+    same name. On an error the temporary folder is removed and `path` is left as it was: nothing half-written.
+    """
+    import shutil
+
+    path = Path(path)
+    check_output_dir(path)
+    anchor = _existing_ancestor(path) if not path.exists() else path.parent
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".partial", dir=anchor))
+    try:
+        yield tmp
+        os.chmod(tmp, 0o777 & ~_umask())
+        if not path.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(tmp, path)
+        else:
+            for entry in sorted(tmp.iterdir()):
+                target = path / entry.name
+                if target.is_dir() and not target.is_symlink():
+                    shutil.rmtree(target)
+                os.replace(entry, target)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask

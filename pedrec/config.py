@@ -38,10 +38,14 @@ class ConfigError(InputError):
 def read_yaml(path: str | os.PathLike) -> dict:
     """Read a YAML mapping with yaml.safe_load; errors name the file (and line for syntax errors)."""
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError(str(path), "", "is a directory, expected a YAML config file")
     if not path.is_file():
         raise FileNotFoundError(f"{path}: config file not found")
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ConfigError(str(path), "", f"not UTF-8 text (byte {exc.start}), not a YAML config") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else "?"

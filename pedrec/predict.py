@@ -1,22 +1,19 @@
 """`pedrec predict`: person boxes -> PedRecNet predictions, per-image JSON and annotated images or video.
 
-Boxes come from a JSON file or a detector hook:
+Boxes come from a JSON file (COCO detection results, a COCO dataset file or a persons.json; read and checked
+by :mod:`pedrec.boxes`) or a detector hook: ``--detector module:function``, a Python callable
+``function(image) -> boxes`` taking an HxWx3 uint8 RGB image and returning ``[[x, y, w, h], ...]`` or
+``[[x, y, w, h, score], ...]``. Nothing is downloaded; there is no default detector.
 
-- COCO detection results: a list of ``{"image_id", "bbox": [x, y, w, h], "score"?, "category_id"?}``; the
-  image id matches an input file by file name, stem or the stem's integer value (``000000000785.jpg`` is
-  image 785); for a video it is the frame index.
-- A COCO dataset file (``images`` + ``annotations``): the labelled boxes, matched by ``file_name``.
-- A persons.json list (``image``, ``bbox``), as in shared/data/real_persons.
-- A detector: ``--detector module:function``, a Python callable ``function(image) -> boxes`` taking an
-  HxWx3 uint8 RGB image and returning ``[[x, y, w, h], ...]`` or ``[[x, y, w, h, score], ...]``. Nothing is
-  downloaded; there is no default detector.
+Outputs are written into a temporary folder that becomes the output folder only when every input is done
+(:func:`pedrec.atomic.atomic_dir`); summary.json comes last. A failure (an undecodable image, say) leaves the
+output folder as it was.
 """
 
 from __future__ import annotations
 
 import contextlib
 import importlib
-import json
 import os
 import time
 from collections.abc import Callable, Iterator
@@ -25,7 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from pedrec.atomic import atomic_path, atomic_write_json
+from pedrec.atomic import atomic_dir, atomic_path, atomic_write_json, check_output_dir
+from pedrec.boxes import BoxTable, check_box, load_boxes
+from pedrec.errors import InputError
 from pedrec.eval.decode import Predictions
 from pedrec.eval.inference import Predictor, predict_image_boxes, predictor_frame
 from pedrec.geometry import intrinsics_from_fovy
@@ -33,113 +32,54 @@ from pedrec.skeleton import JOINT_NAMES
 
 IMAGE_SUFFIXES: tuple[str, ...] = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
 VIDEO_SUFFIXES: tuple[str, ...] = (".mp4", ".avi", ".mov", ".mkv", ".webm")
-PERSON_CATEGORY = 1
 #: Vertical field of view assumed for a non-camera-frame checkpoint's camera-frame phi when none is given.
 DEFAULT_FOVY_DEG = 55.0
 
 Detector = Callable[[np.ndarray], Any]
 
 
-class BoxTable:
-    """Person boxes per image key (file name, path, stem, integer image id or frame index)."""
+class _Hook:
+    """A detector hook that names itself in errors: its exceptions and malformed outputs become InputErrors."""
 
-    def __init__(self, boxes: dict[str, list[list[float]]], source: str = "") -> None:
-        self.boxes = boxes
-        self.source = source
+    def __init__(self, spec: str, fn: Detector) -> None:
+        self.spec, self.fn = spec, fn
 
-    def lookup(self, *names: str) -> list[list[float]] | None:
-        for name in names:
-            if name in self.boxes:
-                return self.boxes[name]
-        return None
-
-    def for_file(self, path: Path, root: Path | None = None) -> list[list[float]]:
-        """Boxes of an image file; an image the table does not know has no persons."""
-        names = [path.name, path.stem, str(path)]
-        if root is not None:
-            names.append(path.relative_to(root).as_posix() if path.is_relative_to(root) else path.name)
-        if path.stem.isdigit():
-            names.append(str(int(path.stem)))
-        return self.lookup(*names) or []
-
-
-def _box(values: Any, where: str) -> list[float]:
-    if not isinstance(values, (list, tuple)) or len(values) not in (4, 5):
-        raise ValueError(f"{where}: a box must be [x, y, w, h] or [x, y, w, h, score], got {values!r}")
-    b = [float(v) for v in values]
-    if not (b[2] > 0 and b[3] > 0):
-        raise ValueError(f"{where}: box {values!r} has no extent")
-    return b
-
-
-def load_boxes(path: str | os.PathLike) -> BoxTable:
-    """Read a boxes file in one of the formats of the module doc."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: boxes file not found")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path}: not valid JSON (line {exc.lineno}): {exc.msg}") from None
-    table: dict[str, list[list[float]]] = {}
-    if isinstance(data, dict) and "annotations" in data:
-        if "images" not in data:
-            raise ValueError(f"{path}: a COCO file needs 'images' to match boxes to files")
-        names = {}
-        for i, im in enumerate(data["images"]):
-            if "id" not in im or "file_name" not in im:
-                raise ValueError(f"{path}: images[{i}] needs 'id' and 'file_name'")
-            names[im["id"]] = str(im["file_name"])
-        for i, ann in enumerate(data["annotations"]):
-            where = f"{path}: annotations[{i}]"
-            if ann.get("iscrowd", 0) or ann.get("category_id", PERSON_CATEGORY) != PERSON_CATEGORY:
-                continue
-            if "bbox" not in ann or "image_id" not in ann:
-                raise ValueError(f"{where} needs 'bbox' and 'image_id'")
-            if ann["image_id"] not in names:
-                raise ValueError(f"{where}: image_id {ann['image_id']} is not in 'images'")
-            table.setdefault(names[ann["image_id"]], []).append(_box(ann["bbox"], where))
-    elif isinstance(data, list):
-        for i, entry in enumerate(data):
-            where = f"{path}: entry {i}"
-            if not isinstance(entry, dict) or "bbox" not in entry:
-                raise ValueError(f"{where} must be an object with 'bbox'")
-            if entry.get("category_id", PERSON_CATEGORY) != PERSON_CATEGORY:
-                continue
-            box = _box(entry["bbox"], where)
-            if "score" in entry:
-                box = box[:4] + [float(entry["score"])]
-            if "image_id" in entry:
-                key = str(entry["image_id"])
-            elif "image" in entry:
-                key = str(entry["image"])
-                if Path(key).name != key:  # also findable by file name alone
-                    table.setdefault(Path(key).name, []).append(box)
-            else:
-                raise ValueError(f"{where} needs 'image_id' (COCO results) or 'image' (persons.json)")
-            table.setdefault(key, []).append(box)
-    else:
-        raise ValueError(f"{path}: expected a list of detections/persons or a COCO file with 'annotations'")
-    return BoxTable(table, str(path))
+    def __call__(self, image: np.ndarray) -> Any:
+        try:
+            return self.fn(image)
+        except Exception as exc:  # noqa: BLE001 - the user's hook failed; say which and how
+            first = str(exc).strip().splitlines()[0][:120] if str(exc).strip() else ""
+            raise InputError(f"{self.spec}: the detector failed ({type(exc).__name__}: {first})",
+                             detail=str(exc)) from None
 
 
 def load_detector(spec: str) -> Detector:
     """Import a detector hook given as 'module:function'."""
     module, sep, name = spec.partition(":")
     if not sep or not module or not name:
-        raise ValueError(f"detector must be 'module:function', got {spec!r}")
+        raise ValueError(f"{spec}: detector must be 'module:function'")
     try:
         fn = getattr(importlib.import_module(module), name)
     except (ImportError, AttributeError) as exc:
-        raise ValueError(f"cannot load detector {spec!r}: {exc}") from None
+        raise ValueError(f"{spec}: cannot load detector ({exc})") from None
     if not callable(fn):
-        raise ValueError(f"detector {spec!r} is not callable")
-    return fn
+        raise ValueError(f"{spec}: detector is not callable")
+    return _Hook(spec, fn)
 
 
 def _detect(detector: Detector, image: np.ndarray, where: str) -> list[list[float]]:
+    name = getattr(detector, "spec", "detector")
     boxes = detector(image)
-    return [_box(list(b), f"detector output for {where}") for b in (boxes if boxes is not None else [])]
+    if boxes is None:
+        return []
+    try:
+        items = list(boxes)
+    except TypeError:
+        raise InputError(f"{name}: the detector returned {type(boxes).__name__}, not a list of boxes") from None
+    if isinstance(boxes, (str, bytes)):
+        raise InputError(f"{name}: the detector returned {type(boxes).__name__}, not a list of boxes")
+    return [check_box(list(b) if isinstance(b, (list, tuple, np.ndarray)) else b, name, f"output for {where}")
+            for b in items]
 
 
 def person_records(pred: Predictions, boxes: list[list[float]]) -> list[dict[str, Any]]:
@@ -180,9 +120,10 @@ def _input_files(path: Path) -> list[Path]:
 def _video_frames(path: Path) -> Iterator[tuple[int, np.ndarray, float]]:
     import cv2
 
+    os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")  # our error below says it in one line; ffmpeg is quiet
     cap = cv2.VideoCapture(str(path))
     if not cap.isOpened():
-        raise ValueError(f"{path}: cannot open video")
+        raise ValueError(f"{path}: cannot open video (not a video file or an unsupported codec)")
     fps = float(cap.get(cv2.CAP_PROP_FPS) or 0) or 25.0
     try:
         index = 0
@@ -222,9 +163,11 @@ def run_predict(
     if boxes is None and detector is None:
         raise ValueError("predict needs person boxes: give a boxes JSON or a detector hook")
     src, out = Path(input_path), Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    files = _input_files(src)
+    check_output_dir(out)
+    files = _input_files(src)  # every check before any work
     root = src if src.is_dir() else src.parent
+    if boxes is not None:
+        boxes.check_matches(files, root, video=any(f.suffix.lower() in VIDEO_SUFFIXES for f in files))
     frame = predictor_frame(predictor)
     n_persons, n_images, model_seconds = 0, 0, 0.0
     t_start = time.perf_counter()
@@ -244,50 +187,53 @@ def run_predict(
                               threshold)
 
     outputs = []
-    for path in files:
-        rel = path.relative_to(root) if path.is_relative_to(root) else Path(path.name)
-        stem = rel.with_suffix("").as_posix().replace("/", "__")
-        if path.suffix.lower() in VIDEO_SUFFIXES:
-            import cv2
+    with atomic_dir(out) as work:  # the outputs appear in `out` only once every input is done
+        for path in files:
+            rel = path.relative_to(root) if path.is_relative_to(root) else Path(path.name)
+            stem = rel.with_suffix("").as_posix().replace("/", "__")
+            if path.suffix.lower() in VIDEO_SUFFIXES:
+                import cv2
 
-            frames, writer, video_out = [], None, out / f"{stem}_annotated.mp4"
-            with contextlib.ExitStack() as stack:  # the video appears under its name only once complete
-                for index, image, fps in _video_frames(path):
-                    if boxes is not None:
-                        bxs = boxes.lookup(str(index)) or []
-                    else:
-                        bxs = _detect(detector, image, f"frame {index}")
-                    pred = infer(image, bxs)
-                    n_images += 1
-                    frames.append({"frame": index, "persons": person_records(pred, bxs)})
-                    if draw:
-                        if writer is None:
-                            tmp_video = stack.enter_context(atomic_path(video_out, suffix=".tmp.mp4"))
-                            h, w = image.shape[:2]
-                            writer = cv2.VideoWriter(str(tmp_video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
-                            stack.callback(writer.release)  # runs before atomic_path renames
-                            if not writer.isOpened():
-                                raise ValueError(f"cannot write video {video_out} (no mp4v encoder)")
-                        writer.write(np.ascontiguousarray(annotated(image, bxs, pred)[:, :, ::-1]))
-            if writer is not None:
-                outputs.append(str(video_out))
-            atomic_write_json(out / f"{stem}.json", {"video": str(path), "joint_names": list(JOINT_NAMES),
-                                                     "frames": frames}, nan_as_null=True)
-            continue
-        from pedrec.dataset.files import ImageFile
+                frames, writer, video_out = [], None, work / f"{stem}_annotated.mp4"
+                with contextlib.ExitStack() as stack:  # the video appears under its name only once complete
+                    for index, image, fps in _video_frames(path):
+                        if boxes is not None:
+                            bxs = boxes.lookup(str(index)) or []
+                        else:
+                            bxs = _detect(detector, image, f"frame {index}")
+                        pred = infer(image, bxs)
+                        n_images += 1
+                        frames.append({"frame": index, "persons": person_records(pred, bxs)})
+                        if draw:
+                            if writer is None:
+                                tmp_video = stack.enter_context(atomic_path(video_out, suffix=".tmp.mp4"))
+                                h, w = image.shape[:2]
+                                fourcc = cv2.VideoWriter_fourcc(*"mp4v")
+                                writer = cv2.VideoWriter(str(tmp_video), fourcc, fps, (w, h))
+                                stack.callback(writer.release)  # runs before atomic_path renames
+                                if not writer.isOpened():
+                                    raise ValueError(f"{out / video_out.name}: cannot write video (no mp4v encoder)")
+                            writer.write(np.ascontiguousarray(annotated(image, bxs, pred)[:, :, ::-1]))
+                if not frames:
+                    raise InputError(f"{path}: the video has no readable frames", path=path)
+                if writer is not None:
+                    outputs.append(str(out / video_out.name))
+                atomic_write_json(work / f"{stem}.json", {"video": str(path), "joint_names": list(JOINT_NAMES),
+                                                          "frames": frames}, nan_as_null=True)
+                continue
+            from pedrec.dataset.files import ImageFile
 
-        image = ImageFile(path)()
-        bxs = boxes.for_file(path, root) if boxes is not None else _detect(detector, image, str(path))
-        pred = infer(image, bxs)
-        n_images += 1
-        h, w = image.shape[:2]
-        atomic_write_json(out / f"{stem}.json", {"image": str(path), "width": w, "height": h,
-                                                 "joint_names": list(JOINT_NAMES),
-                                                 "persons": person_records(pred, bxs)}, nan_as_null=True)
-        if draw:
-            png = out / f"{stem}.png"
-            write_image(str(png), annotated(image, bxs, pred))
-            outputs.append(str(png))
+            image = ImageFile(path)()
+            bxs = boxes.for_file(path, root) if boxes is not None else _detect(detector, image, str(path))
+            pred = infer(image, bxs)
+            n_images += 1
+            h, w = image.shape[:2]
+            atomic_write_json(work / f"{stem}.json", {"image": str(path), "width": w, "height": h,
+                                                      "joint_names": list(JOINT_NAMES),
+                                                      "persons": person_records(pred, bxs)}, nan_as_null=True)
+            if draw:
+                write_image(str(work / f"{stem}.png"), annotated(image, bxs, pred))
+                outputs.append(str(out / f"{stem}.png"))
     wall = time.perf_counter() - t_start
     summary = {
         "input": str(src), "images": n_images, "persons": n_persons, "flip_test": bool(flip_test),
@@ -299,3 +245,6 @@ def run_predict(
     }
     atomic_write_json(out / "summary.json", summary, nan_as_null=True)
     return summary
+
+
+__all__ = ["BoxTable", "load_boxes", "load_detector", "person_records", "run_predict"]

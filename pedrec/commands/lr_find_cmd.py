@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from pedrec.commands.train_cmd import add_config_args
+from pedrec.commands.train_cmd import add_config_args, load_config_args
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -14,9 +14,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pedrec.train.config import load_train_config
     from pedrec.train.lr_find import lr_find
 
-    cfg = load_train_config(args.config, args.overrides)
+    cfg = load_config_args(args)
     lr_find(cfg, args.out)
     return 0

@@ -12,6 +12,17 @@ def add_config_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", metavar="DIR", help="run folder (default: the config's `out`)")
 
 
+def load_config_args(args: argparse.Namespace):
+    """The training config of --config with its --set overrides; a config without training data is an error."""
+    from pedrec.config import ConfigError
+    from pedrec.train.config import load_train_config
+
+    cfg = load_train_config(args.config, args.overrides)
+    if not cfg.data.train:
+        raise ConfigError(str(args.config), "data.train", "no training dataset configured")
+    return cfg
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("train", help="train PedRecNet from a YAML config (single process or torchrun)")
     add_config_args(p)
@@ -22,10 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from pedrec.cli_common import CliError
-    from pedrec.train.config import load_train_config
     from pedrec.train.trainer import train
 
-    cfg = load_train_config(args.config, args.overrides)
+    cfg = load_config_args(args)
     if args.epochs is not None and args.epochs < 1:
         raise CliError(f"--epochs must be >= 1, got {args.epochs}")
     train(cfg, args.out, resume=args.resume, stop_after=args.epochs)

@@ -25,7 +25,7 @@ class ImageFile:
             raise FileNotFoundError(f"{self.path}: image file not found")
         bgr = cv2.imread(str(self.path), cv2.IMREAD_COLOR)
         if bgr is None:
-            raise ValueError(f"cannot decode image file: {self.path}")
+            raise ValueError(f"{self.path}: cannot decode image file (not a readable PNG/JPEG/BMP/WebP)")
         return np.ascontiguousarray(bgr[:, :, ::-1])
 
     def __repr__(self) -> str:

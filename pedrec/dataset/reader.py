@@ -101,8 +101,6 @@ class DatasetReader:
         self.root = Path(root)
         self.manifest = load_manifest(self.root)
         self.shards = [ShardInfo(**s) for s in self.manifest["shards"]]
-        for i in range(len(self.shards)):
-            self.check_shard(i)
         self.actions: list[str] = list(self.manifest.get("actions", []))
         counts = np.array([s.records for s in self.shards], dtype=np.int64)
         self._offsets = np.concatenate([[0], np.cumsum(counts)])
@@ -110,6 +108,8 @@ class DatasetReader:
         self._pid = os.getpid()
         self._frame_cache: dict[tuple[int, str], object] = {}
         self._label_order: list[tuple[int, str]] = []
+        for i in range(len(self.shards)):
+            self.check_shard(i)
         if verify_checksums:
             for s in self.shards:
                 if sha256_file(self.root / s.name) != s.sha256:

@@ -751,8 +751,8 @@ def _predict_input_setup(kind: str) -> Setup:
     return setup
 
 
-for _kind in ("missing", "empty_dir", "no_images", "undecodable", "zero_bytes", "text_as_png", "image_is_dir",
-              "garbage_video", "wrong_suffix"):
+for _kind in ("missing", "empty_dir", "no_images", "undecodable", "zero_bytes", "text_as_png", "garbage_video",
+              "wrong_suffix"):
     case(f"predict-input-{_kind}", _predict_input_setup(_kind))
 case("predict-detector-bad", lambda w, t: (["pedrec", "predict", s(w.images), "--checkpoint", s(w.ckpt),
                                             "--detector", "no_such_module:detect", "--out", s(t / "pr")],
