@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 
+from pedrec.atomic import check_output_dir
 from pedrec.cli_common import CliError
 from pedrec.commands.predictor_options import add_predictor_options, check_predictor_options, load_args_predictor
 
@@ -32,6 +33,11 @@ def run(args: argparse.Namespace) -> int:
     if args.limit is not None and args.limit < 1:
         raise CliError(f"--limit must be >= 1, got {args.limit}")
     check_predictor_options(args)
+    check_output_dir(args.out, "evaluation folder")
+    if args.sim2real is not None:
+        from pedrec.eval.sim2real import sim2real_files
+
+        sim2real_files(args.sim2real)  # checked before the --data evaluation runs
     if args.data is not None:
         from pedrec.eval.evaluate import evaluate
 

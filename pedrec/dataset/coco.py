@@ -15,9 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.dataset.files import ImageFile, load_json, require_dir, require_key
+from pedrec.dataset.files import ImageFile, integer_field, load_json, number_list, require_dir, require_key, text_field
 from pedrec.dataset.mebow import load_mebow_orientations, mebow_key, mebow_phi
 from pedrec.dataset.sample import Sample, SampleList
+from pedrec.errors import InputError, describe
 from pedrec.skeleton import from_coco17
 
 #: Placeholder theta for samples that have body phi but no theta label (flag has_body_theta is False).
@@ -25,10 +26,33 @@ UNLABELLED_THETA = 90.0
 
 
 def _person_category_id(data: dict, path: Path) -> int:
-    for cat in data.get("categories") or []:
-        if isinstance(cat, dict) and cat.get("name") == "person":
-            return int(require_key(cat, "id", path, "categories entry 'person'"))
+    cats = data.get("categories")
+    if cats is None:
+        return 1
+    if not isinstance(cats, list):
+        raise InputError(f"{path}: categories must be a list (got {describe(cats)})", path=path)
+    for i, cat in enumerate(cats):
+        if not isinstance(cat, dict):
+            raise InputError(f"{path}: categories[{i}] must be an object (got {describe(cat)})", path=path)
+        if cat.get("name") == "person":
+            return integer_field(cat, "id", path, f"categories[{i}] ('person')")
     return 1
+
+
+def _crowd(ann: dict, path: Path, where: str) -> bool:
+    crowd = ann.get("iscrowd", 0)
+    if crowd not in (0, 1, True, False):
+        raise InputError(f"{path}: {where}: iscrowd must be 0 or 1 (got {describe(crowd)})", path=path)
+    return bool(crowd)
+
+
+def _size(img: dict, key: str, path: Path, where: str) -> float:
+    v = img.get(key)
+    if v is None:
+        return 0.0
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
+        raise InputError(f"{path}: {where}: {key} must be a non-negative number (got {describe(v)})", path=path)
+    return float(v)
 
 
 class CocoKeypoints(SampleList):
@@ -66,43 +90,41 @@ class CocoKeypoints(SampleList):
         self.occlusion_labelled = occlusion_labelled
         path = self.annotation_file
         if not isinstance(data, dict):
-            raise ValueError(f"{path}: expected a JSON object with 'images' and 'annotations'")
+            raise InputError(f"{path}: expected a JSON object with 'images' and 'annotations' "
+                             f"(got {describe(data)})", path=path)
         images = require_key(data, "images", path, "top level")
         annotations = require_key(data, "annotations", path, "top level")
-        if not isinstance(images, list) or not isinstance(annotations, list):
-            raise ValueError(f"{path}: 'images' and 'annotations' must be lists")
+        for key, value in (("images", images), ("annotations", annotations)):
+            if not isinstance(value, list):
+                raise InputError(f"{path}: {key} must be a list (got {describe(value)})", path=path)
 
         image_info: dict[int, tuple[str, float, float]] = {}
         for i, img in enumerate(images):
             where = f"images[{i}]"
-            img_id = int(require_key(img, "id", path, where))
-            name = str(require_key(img, "file_name", path, f"{where} (id {img_id})"))
-            image_info[img_id] = (name, float(img.get("width", 0) or 0), float(img.get("height", 0) or 0))
+            if not isinstance(img, dict):
+                raise InputError(f"{path}: {where} must be an object (got {describe(img)})", path=path)
+            img_id = integer_field(img, "id", path, where)
+            where = f"{where} (id {img_id})"
+            name = text_field(img, "file_name", path, where)
+            image_info[img_id] = (name, _size(img, "width", path, where), _size(img, "height", path, where))
 
         person = _person_category_id(data, path)
         kept = []
         for i, ann in enumerate(annotations):
-            # Plain indexing first (fast on 150k annotations); require_key explains any failure.
-            try:
-                ann_id, img_id = ann["id"], int(ann["image_id"])
-            except (KeyError, TypeError, ValueError):
-                require_key(ann, "id", path, f"annotations[{i}]")
-                require_key(ann, "image_id", path, f"annotation id {ann['id']}")
-                raise ValueError(f"{path}: annotation id {ann['id']} field 'image_id' is not an integer") from None
-            if ann.get("category_id", person) != person:
+            if not isinstance(ann, dict):
+                raise InputError(f"{path}: annotations[{i}] must be an object (got {describe(ann)})", path=path)
+            ann_id = integer_field(ann, "id", path, f"annotations[{i}]")
+            where = f"annotations[{i}] (id {ann_id})"
+            img_id = integer_field(ann, "image_id", path, where)
+            if integer_field(ann, "category_id", path, where, person) != person:
                 continue
-            if skip_crowd and ann.get("iscrowd", 0):
+            if _crowd(ann, path, where) and skip_crowd:
                 continue
-            where = f"annotation id {ann_id}"
             if img_id not in image_info:
-                raise ValueError(f"{path}: {where} refers to image_id {img_id}, which is not in 'images'")
-            kps = require_key(ann, "keypoints", path, where)
-            bbox = require_key(ann, "bbox", path, where)
-            if type(kps) is not list or len(kps) != 51:
-                raise ValueError(f"{path}: {where} field 'keypoints' must hold 17 x [x, y, v] (51 numbers)")
-            if type(bbox) is not list or len(bbox) != 4:
-                raise ValueError(f"{path}: {where} field 'bbox' must be [x, y, w, h]")
-            kept.append((img_id, int(ann_id), kps, bbox))
+                raise InputError(f"{path}: {where} refers to image_id {img_id}, which is not in 'images'", path=path)
+            kps = number_list(require_key(ann, "keypoints", path, where), 51, path, where, "keypoints (17 x [x, y, v])")
+            bbox = number_list(require_key(ann, "bbox", path, where), 4, path, where, "bbox [x, y, w, h]")
+            kept.append((img_id, ann_id, kps, bbox))
 
         n = len(kept)
         self._image_ids = np.array([k[0] for k in kept], dtype=np.int64)
@@ -164,6 +186,10 @@ class CocoKeypoints(SampleList):
 
     def __len__(self) -> int:
         return len(self._ann_ids)
+
+    def image_files(self) -> list[Path]:
+        """The image files the samples read, each once."""
+        return [self.image_dir / name for name in dict.fromkeys(self._files)]
 
     def _sample(self, index: int) -> Sample:
         kps = self._keypoints[index]

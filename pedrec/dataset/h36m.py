@@ -220,6 +220,10 @@ class H36M(SampleList):
     def __len__(self) -> int:
         return len(self._names)
 
+    def image_files(self) -> list[Path]:
+        """The image files the samples read, each once."""
+        return [self.image_dir / name for name in dict.fromkeys(self._names)]
+
     def _sample(self, index: int) -> Sample:
         info = self._info[index]
         K = None

@@ -12,8 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.dataset.files import ImageFile, load_json, require_key
+from pedrec.dataset.files import ImageFile, load_json, number_list, require_key, text_field
 from pedrec.dataset.sample import Sample, SampleList
+from pedrec.errors import InputError, describe
 from pedrec.skeleton import NUM_JOINTS, from_coco17
 
 
@@ -24,7 +25,8 @@ class RealPersons(SampleList):
         self.persons_file = Path(persons_file)
         data = load_json(self.persons_file, "real-persons file")
         if not isinstance(data, list):
-            raise ValueError(f"{self.persons_file}: expected a JSON list of person entries")
+            raise InputError(f"{self.persons_file}: expected a JSON list of person entries (got {describe(data)})",
+                             path=self.persons_file)
         self.root = self.persons_file.parent
         self.dataset_name = dataset_name
         path = self.persons_file
@@ -37,24 +39,37 @@ class RealPersons(SampleList):
         self._occlusion = np.zeros(n, dtype=bool)
         for i, entry in enumerate(data):
             where = f"entry {i}"
-            pid = str(require_key(entry, "id", path, where))
-            where = f"person {pid!r}"
-            self._ids.append(pid)
-            self._images.append(str(require_key(entry, "image", path, where)))
+            pid = require_key(entry, "id", path, where)
+            if isinstance(pid, bool) or not isinstance(pid, (str, int)):
+                raise InputError(f"{path}: {where}: id must be a string or an integer (got {describe(pid)})", path=path)
+            where = f"person {str(pid)!r}"
+            self._ids.append(str(pid))
+            self._images.append(text_field(entry, "image", path, where))
             self._sources.append(str(entry.get("dataset", "")))
-            bbox = require_key(entry, "bbox", path, where)
-            if not isinstance(bbox, list) or len(bbox) != 4:
-                raise ValueError(f"{path}: {where} field 'bbox' must be [x, y, w, h]")
+            bbox = number_list(require_key(entry, "bbox", path, where), 4, path, where, "bbox [x, y, w, h]")
+            if not (bbox[2] > 0 and bbox[3] > 0):
+                raise InputError(f"{path}: {where}: bbox width and height must be > 0 (got {bbox})", path=path)
             self._boxes[i] = bbox
             if "keypoints_coco17" in entry:
-                kps = np.asarray(entry["keypoints_coco17"], dtype=np.float32)
-                if kps.shape != (17, 3):
-                    raise ValueError(f"{path}: {where} field 'keypoints_coco17' must be 17 x [x, y, v]")
-                self._keypoints[i] = kps
-                self._occlusion[i] = bool(require_key(entry, "keypoints_occlusion_labelled", path, where))
+                rows = entry["keypoints_coco17"]
+                if not isinstance(rows, list) or len(rows) != 17:
+                    raise InputError(f"{path}: {where}: keypoints_coco17 must be 17 x [x, y, v] "
+                                     f"(got {describe(rows)}{f' of {len(rows)}' if isinstance(rows, list) else ''})",
+                                     path=path)
+                self._keypoints[i] = [number_list(r, 3, path, where, f"keypoints_coco17[{j}]")
+                                      for j, r in enumerate(rows)]
+                flag = require_key(entry, "keypoints_occlusion_labelled", path, where)
+                if not isinstance(flag, bool):
+                    raise InputError(f"{path}: {where}: keypoints_occlusion_labelled must be true or false "
+                                     f"(got {describe(flag)})", path=path)
+                self._occlusion[i] = flag
 
     def __len__(self) -> int:
         return len(self._ids)
+
+    def image_files(self) -> list[Path]:
+        """The image files the samples read, each once."""
+        return [self.root / name for name in dict.fromkeys(self._images)]
 
     @property
     def num_with_keypoints(self) -> int:

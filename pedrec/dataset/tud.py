@@ -13,6 +13,8 @@ person counter inside the loop and gave everyone the first person's angle.
 from __future__ import annotations
 
 import csv
+import io
+import math
 import re
 import xml.etree.ElementTree as ET
 from collections import defaultdict
@@ -79,23 +81,32 @@ def read_orientation_csv(path: str | Path) -> dict[tuple[str, str], list[float]]
     """Parse the continuous-orientation CSV -> {(split, stem): [degrees per person, in order]}."""
     p = require_file(path, "TUD orientation CSV")
     out: dict[tuple[str, str], list[float]] = defaultdict(list)
-    with p.open(newline="") as f:
-        for line_no, row in enumerate(csv.reader(f), start=1):
-            if not row or not row[0].strip():
-                continue
-            if len(row) < 2:
-                raise ValueError(f"{p}: line {line_no} has no orientation column")
-            try:
-                deg = float(row[1])
-            except ValueError:
-                if line_no == 1:
-                    continue  # header
-                raise ValueError(f"{p}: line {line_no}: orientation {row[1]!r} is not a number") from None
-            name = row[0].strip()
-            split, sep, stem = name.partition("_")
-            if not sep:
-                raise ValueError(f"{p}: line {line_no}: image {name!r} is not '<split>_<image>'")
-            out[(_SPLIT_ALIAS.get(split, split), Path(stem).stem)].append(deg)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{p}: not a CSV text file (not UTF-8 at byte {e.start})") from None
+    try:
+        rows = list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as e:
+        raise ValueError(f"{p}: not valid CSV ({e})") from None
+    for line_no, row in enumerate(rows, start=1):
+        if not row or not row[0].strip():
+            continue
+        if len(row) < 2:
+            raise ValueError(f"{p}: line {line_no} has no orientation column")
+        try:
+            deg = float(row[1])
+        except ValueError:
+            if line_no == 1:
+                continue  # header
+            raise ValueError(f"{p}: line {line_no}: orientation {row[1]!r} is not a number") from None
+        if not math.isfinite(deg):
+            raise ValueError(f"{p}: line {line_no}: orientation {row[1]!r} is not a finite number")
+        name = row[0].strip()
+        split, sep, stem = name.partition("_")
+        if not sep:
+            raise ValueError(f"{p}: line {line_no}: image {name!r} is not '<split>_<image>'")
+        out[(_SPLIT_ALIAS.get(split, split), Path(stem).stem)].append(deg)
     return dict(out)
 
 
@@ -166,6 +177,10 @@ class TudMultiview(SampleList):
 
     def __len__(self) -> int:
         return len(self._images)
+
+    def image_files(self) -> list[Path]:
+        """The image files the samples read, each once."""
+        return [self._image_path(name) for name in dict.fromkeys(self._images)]
 
     def _image_path(self, name: str) -> Path:
         p = Path(name)

@@ -10,43 +10,57 @@ from __future__ import annotations
 import contextlib
 import copy
 import io
-import json
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+
+from pedrec.errors import InputError, describe
 
 #: Keys of :func:`coco_keypoint_eval`, in pycocotools' ``stats`` order.
 COCO_KEYPOINT_STATS: tuple[str, ...] = ("ap", "ap50", "ap75", "ap_m", "ap_l", "ar", "ar50", "ar75", "ar_m", "ar_l")
 
 
 def load_coco_gt(gt: str | Path | dict) -> dict:
-    """A COCO keypoints ground-truth dict from a JSON path or a dict (deep-copied, validated)."""
+    """A COCO keypoints ground-truth dict from a JSON path or a dict (deep-copied, validated: what pycocotools
+    reads is there and of the right type; errors name the file, the entry and the field)."""
+    from pedrec.dataset.files import integer_field, load_json, number_list
+
     if isinstance(gt, (str, Path)):
-        path = Path(gt)
-        try:
-            with open(path, encoding="utf-8") as f:
-                data = json.load(f)
-        except json.JSONDecodeError as exc:
-            raise ValueError(f"{path}: not valid JSON (line {exc.lineno}): {exc.msg}") from None
-        where = str(path)
+        data = load_json(gt, "COCO annotation file")
+        where = str(gt)
     elif isinstance(gt, dict):
         data = copy.deepcopy(gt)
         where = "COCO ground truth"
     else:
         raise TypeError(f"expected a COCO JSON path or dict, got {type(gt).__name__}")
+    if not isinstance(data, dict):
+        raise InputError(f"{where}: expected a JSON object with images, annotations and categories", path=where)
     for key in ("images", "annotations", "categories"):
         if key not in data:
-            raise ValueError(f"{where}: missing top-level key {key!r}")
+            raise InputError(f"{where}: missing top-level key {key!r}", path=where)
+        if not isinstance(data[key], list):
+            raise InputError(f"{where}: {key} must be a list (got {describe(data[key])})", path=where)
+        for i, entry in enumerate(data[key]):
+            if not isinstance(entry, dict):
+                raise InputError(f"{where}: {key}[{i}] must be an object (got {describe(entry)})", path=where)
+            integer_field(entry, "id", where, f"{key}[{i}]")
+    person = next((c["id"] for c in data["categories"] if c.get("name") == "person"), 1)
     for i, ann in enumerate(data["annotations"]):
+        at = f"annotations[{i}]"
         for key in ("id", "image_id", "keypoints", "bbox", "area"):
             if key not in ann:
-                raise ValueError(f"{where}: annotations[{i}] has no {key!r}")
-        if len(ann["keypoints"]) != 51:
-            raise ValueError(
-                f"{where}: annotations[{i}] (id {ann['id']}) has {len(ann['keypoints'])} keypoint values, not 51"
-            )
+                raise InputError(f"{where}: {at} has no {key!r}", path=where)
+        integer_field(ann, "image_id", where, at)
+        at = f"{at} (id {ann['id']})"
+        if not isinstance(ann["keypoints"], list) or len(ann["keypoints"]) != 51:
+            n = len(ann["keypoints"]) if isinstance(ann["keypoints"], list) else describe(ann["keypoints"])
+            raise InputError(f"{where}: {at} has {n} keypoint values, not 51", path=where)
+        number_list(ann["keypoints"], 51, where, at, "keypoints")
+        number_list(ann["bbox"], 4, where, at, "bbox")
+        number_list([ann["area"]], 1, where, at, "area")
         ann.setdefault("iscrowd", 0)
+        ann.setdefault("category_id", person)
         ann.setdefault("num_keypoints", int(np.count_nonzero(np.asarray(ann["keypoints"])[2::3] > 0)))
     return data
 

@@ -213,15 +213,22 @@ def evaluate(
     workers: int = 0,
 ) -> EvalResult:
     """Evaluate a checkpoint on a dataset spec and write metrics.json, report.md and predictions.npz to out_dir."""
+    from pedrec.atomic import check_output_dir
+    from pedrec.dataset.files import check_image_files
     from pedrec.dataset.spec import open_samples
+    from pedrec.eval.coco_eval import load_coco_gt
     from pedrec.eval.inference import load_predictor
     from pedrec.eval.report import write_outputs
 
+    check_output_dir(out_dir, "evaluation folder")
     samples, spec = open_samples(data)
     if len(samples) == 0:
-        raise ValueError(f"dataset {data!r} has no samples")
-    predictor, _ = load_predictor(str(checkpoint), device=device, bf16=bf16)
+        raise ValueError(f"{spec.path}: the dataset has no samples ({data!r})")
+    check_image_files(samples, str(spec.path))  # inputs first: a missing image fails now, not at the end
     coco_file = spec.path if spec.kind == "coco" else (spec.options.get("coco") if spec.kind == "mebow" else None)
+    if coco_file is not None:
+        load_coco_gt(coco_file)  # what the COCO AP will read, checked before predicting
+    predictor, _ = load_predictor(str(checkpoint), device=device, bf16=bf16)
     result = evaluate_samples(
         predictor, samples, spec.kind, flip_test=flip_test, batch_size=batch_size,
         coco_annotation_file=coco_file, limit=limit, progress=progress, workers=workers,

@@ -113,6 +113,19 @@ def orientation_contact_sheet(
             "head_phi": head[:, 1].tolist(), "keys": [str(k) for k in gt.keys]}
 
 
+def sim2real_files(data_dir: str | os.PathLike) -> tuple[Path, Path]:
+    """(coco_sample/test_coco.json, real_persons/persons.json) of the shared data folder; FileNotFoundError naming
+    the first one missing."""
+    data = Path(data_dir)
+    if not data.is_dir():
+        raise FileNotFoundError(f"{data}: sim-to-real data folder not found")
+    coco_json, persons = data / "coco_sample" / "test_coco.json", data / "real_persons" / "persons.json"
+    for p in (coco_json, persons):
+        if not p.is_file():
+            raise FileNotFoundError(f"{p}: sim-to-real data not found")
+    return coco_json, persons
+
+
 def sim2real_check(
     predictor: Predictor,
     data_dir: str | os.PathLike,
@@ -121,11 +134,8 @@ def sim2real_check(
     batch_size: int = 32,
 ) -> dict[str, Any]:
     """Both checks on ``data_dir`` (the shared/data folder): writes sim2real.json and real_persons_orientation.png."""
-    data, out = Path(data_dir), Path(out_dir)
-    coco_json, persons = data / "coco_sample" / "test_coco.json", data / "real_persons" / "persons.json"
-    for p in (coco_json, persons):
-        if not p.is_file():
-            raise FileNotFoundError(f"{p}: sim-to-real data not found")
+    out = Path(out_dir)
+    coco_json, persons = sim2real_files(data_dir)
     result = real_2d_metrics(predictor, coco_json, coco_json.parent, persons, flip_test, batch_size)
     sheet = orientation_contact_sheet(predictor, persons, out / "real_persons_orientation.png", flip_test, batch_size)
     result["contact_sheet"] = sheet["path"]

@@ -20,6 +20,7 @@ import numpy as np
 import torch
 from torch.utils.data import DataLoader, Dataset, Sampler
 
+from pedrec.dataset.files import check_image_files
 from pedrec.dataset.kinds import open_kind
 from pedrec.dataset.sample import Sample
 from pedrec.train.config import AugmentSettings, DataConfig, DatasetConfig
@@ -57,6 +58,7 @@ class IndexedView(Sequence):
 def open_source(cfg: DatasetConfig) -> IndexedView:
     """Open one configured dataset through :mod:`pedrec.dataset.kinds`; apply ``subsample`` / ``max_samples``."""
     base = open_kind(cfg.kind, cfg.path, cfg.images or None, cfg.options())
+    check_image_files(base, repr(cfg.label))  # a missing image fails before the run starts, not in an epoch
     idx = np.arange(0, len(base), cfg.subsample)
     if cfg.max_samples:
         idx = idx[: cfg.max_samples]

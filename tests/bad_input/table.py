@@ -976,7 +976,8 @@ def _persons_setup(variant: Any, command: str) -> Setup:
 
 
 for _name, _variant in PERSONS.items():
-    for _cmd in ("eval", "stats", "train"):
+    # statistics read no image (beyond a few random thumbnails): a missing image file is not their concern
+    for _cmd in ("eval", "train") if _name == "image_missing_file" else ("eval", "stats", "train"):
         case(f"persons-{_name}-{_cmd}", _persons_setup(_variant, _cmd))
 
 
@@ -1021,7 +1022,7 @@ def _tud_setup(variant: tuple[str, bytes | None], command: str) -> Setup:
 
 
 for _name, _variant in TUDS.items():
-    for _cmd in ("eval", "stats", "train"):
+    for _cmd in ("eval", "train") if _name == "image_missing" else ("eval", "stats", "train"):
         case(f"tud-{_name}-{_cmd}", _tud_setup(_variant, _cmd))
 
 
@@ -1079,7 +1080,7 @@ def _spec_setup(kind: str, command: str) -> Setup:
 
 for _kind in ("unknown_kind", "coco_images_missing", "bad_option", "coco_missing_image_files", "h36m_garbage_npz",
               "h36m_npz_missing_key", "h36m_npz_pickled_object", "json_unknown_content"):
-    for _cmd in ("eval", "stats"):
+    for _cmd in ("eval",) if _kind == "coco_missing_image_files" else ("eval", "stats"):
         case(f"spec-{_kind}-{_cmd}", _spec_setup(_kind, _cmd))
 
 case("eval-sim2real-missing", lambda w, t: (["pedrec", "eval", "--checkpoint", s(w.ckpt), "--sim2real",

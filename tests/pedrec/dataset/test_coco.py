@@ -107,7 +107,7 @@ def test_missing_files_and_fields_fail_clearly(coco_dir: Path, raw: dict, tmp_pa
         CocoKeypoints(coco_dir / "test_coco.json", tmp_path / "no_images")
     data = json.loads(json.dumps(raw))
     del data["annotations"][3]["bbox"]
-    with pytest.raises(ValueError, match=rf"annotation id {raw['annotations'][3]['id']} has no field 'bbox'"):
+    with pytest.raises(ValueError, match=rf"annotations\[3\] \(id {raw['annotations'][3]['id']}\) has no field 'bbox'"):
         CocoKeypoints(_write(tmp_path, data), coco_dir)
     data = json.loads(json.dumps(raw))
     del data["annotations"]
