@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.atomic import atomic_write
+from pedrec.atomic import atomic_write, check_output_file
 from pedrec.dataset.imageio import encode_image
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import project
@@ -216,7 +216,7 @@ def render_record_frame(reader: DatasetReader, index: int, scale: float = 1.0) -
 
 def show(root: str | os.PathLike, index: int, out: str | os.PathLike, scale: float = 1.0) -> Path:
     """Draw the frame of record `index` of the dataset at `root` and write it as PNG `out` (atomically)."""
-    out = Path(out)
+    out = check_output_file(out, "image")
     reader = open_dataset(root)
     try:
         img = render_record_frame(reader, index, scale)

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import argparse
 
+from pedrec.atomic import check_output_file
 from pedrec.cli_common import CliError
 
 #: Largest PyTorch/onnxruntime difference accepted by the check.
 TOLERANCE = 1e-4
+#: The opsets the TorchScript-based exporter writes for PedRecNet (its arange needs 11).
+MIN_OPSET, MAX_OPSET = 11, 20
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -29,8 +32,15 @@ def run(args: argparse.Namespace) -> int:
 
     if args.batch < 1:
         raise CliError(f"--batch must be >= 1, got {args.batch}")
+    if not MIN_OPSET <= args.opset <= MAX_OPSET:
+        raise CliError(f"--opset {args.opset}: the exporter writes opsets {MIN_OPSET} to {MAX_OPSET}")
+    check_output_file(args.onnx, "ONNX file")
     model, _ = checkpoint.load(args.checkpoint)
-    path = export_onnx(model, args.onnx, opset=args.opset)
+    try:
+        path = export_onnx(model, args.onnx, opset=args.opset)
+    except (RuntimeError, torch.onnx.errors.OnnxExporterError) as exc:
+        first = str(exc).strip().splitlines()[0][:140] if str(exc).strip() else type(exc).__name__
+        raise CliError(f"{args.onnx}: ONNX export at opset {args.opset} failed ({first})", detail=str(exc)) from None
     print(f"wrote {path} ({model.config.backbone}, input {model.config.input_height}x{model.config.input_width})")
     if args.no_check:
         return 0

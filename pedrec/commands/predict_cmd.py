@@ -35,6 +35,8 @@ def run(args: argparse.Namespace) -> int:
     detector = load_detector(args.detector) if args.detector else None
     if args.fovy is not None and not 1.0 <= args.fovy <= 179.0:
         raise CliError(f"--fovy must be in [1, 179] degrees, got {args.fovy}")
+    if not 0.0 <= args.threshold <= 1.0:
+        raise CliError(f"--threshold must be in [0, 1], got {args.threshold}")
     s = run_predict(load_args_predictor(args), args.input, args.out, boxes=boxes, detector=detector,
                     flip_test=args.flip_test, batch_size=args.batch_size, draw=not args.no_draw,
                     threshold=args.threshold, fovy_deg=DEFAULT_FOVY_DEG if args.fovy is None else args.fovy)

@@ -24,8 +24,25 @@ def check_predictor_options(args: argparse.Namespace) -> None:
 
     if args.batch_size < 1:
         raise CliError(f"--batch-size must be >= 1, got {args.batch_size}")
+    check_device(args.device)
     if args.threads is not None:
         set_threads(args.threads)
+
+
+def check_device(name: str) -> None:
+    """Reject a --device that torch does not know, or CUDA where there is none, before any work."""
+    import torch
+
+    try:
+        device = torch.device(name)
+    except (RuntimeError, ValueError, TypeError):
+        raise CliError(f"--device {name!r}: not a torch device (cpu, cuda, cuda:N, ...)") from None
+    if device.type == "cuda" and not torch.cuda.is_available():
+        raise CliError(f"--device {name!r}: CUDA is not available on this machine")
+    if device.type == "cuda" and device.index is not None and device.index >= torch.cuda.device_count():
+        raise CliError(f"--device {name!r}: this machine has {torch.cuda.device_count()} CUDA device(s)")
+    if device.type not in ("cpu", "cuda", "mps", "xpu"):
+        raise CliError(f"--device {name!r}: not a device pedrec runs on (cpu, cuda, cuda:N)")
 
 
 def load_args_predictor(args: argparse.Namespace) -> Any:

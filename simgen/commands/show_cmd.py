@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+MAX_SCALE = 16.0  # a larger drawing than 16x the frame is a typo, not a wish (and would not fit in memory)
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -23,8 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from simgen.show import show
 
-    if not args.scale > 0:
-        raise ValueError(f"--scale must be > 0, got {args.scale}")
+    if not 0 < args.scale <= MAX_SCALE:
+        raise ValueError(f"--scale must be in (0, {MAX_SCALE:g}], got {args.scale}")
     path = show(args.dataset, args.index, args.out, scale=args.scale)
     print(f"wrote {path}")
     return 0

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.atomic import atomic_write
+from pedrec.atomic import atomic_dir, atomic_write, check_output_dir, check_output_file
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import phi_to_mebow
 from pedrec.skeleton import COCO17_NAMES, COCO17_TO_PEDREC, JOINT_INDEX, JOINT_NAMES, LIMBS
@@ -205,15 +205,22 @@ def export_coco(
     The frames' images are written unchanged (PNG or JPEG as stored) into `images_dir` (default
     ROOT/coco/images) unless `write_images` is False; file_name in the JSON is relative to that folder.
     """
+    if out is not None:
+        check_output_file(out, "COCO JSON")
+    if images_dir is not None and write_images:
+        check_output_dir(images_dir, "image folder")
     reader = open_dataset(root)
     try:
         if reader.num_frames == 0:
             raise ValueError(f"{reader.root}: the dataset has no frames; nothing to export")
-        out_path = Path(out) if out is not None else reader.root / DEFAULT_JSON
+        out_path = check_output_file(out if out is not None else reader.root / DEFAULT_JSON, "COCO JSON")
         img_dir = Path(images_dir) if images_dir is not None else reader.root / DEFAULT_IMAGES
         names = _file_names(reader)
         coco = build_coco(reader, names)
-        written = _write_images(reader, img_dir, names) if write_images else 0
+        written = 0
+        if write_images:
+            with atomic_dir(img_dir) as work:  # the image folder appears only once every image is written
+                written = _write_images(reader, work, names)
     finally:
         reader.close()
     out_path.parent.mkdir(parents=True, exist_ok=True)

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pedrec.atomic import check_output_file
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import MUJOCO_CAM_TO_PEDREC
 from pedrec.skeleton import JOINT_NAMES, LIMBS, NUM_JOINTS, ROOT_JOINT
@@ -131,6 +132,7 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
     """Write scene `scene_id` of the dataset at `root` as a USD stage `out` (.usda or .usdc/.usd), atomically."""
     from pxr import Gf, Sdf, Usd, UsdGeom, UsdSkel, Vt
 
+    check_output_file(out, "USD stage")
     reader = open_dataset(root)
     try:
         frames = _scene_frames(reader, int(scene_id))

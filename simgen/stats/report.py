@@ -15,7 +15,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from pedrec.atomic import atomic_write
+from pedrec.atomic import atomic_dir, atomic_write, check_output_dir
 from simgen.stats import plots
 from simgen.stats.compute import SCALARS, compare, dataset_stats
 from simgen.stats.labels import DatasetLabels, OpenOptions, open_dataset
@@ -222,7 +222,11 @@ def write_report(
     if not datasets:
         raise ValueError("no datasets given")
     _unique_names(datasets)
-    out = Path(out_dir)
+    with atomic_dir(out_dir) as work:  # the folder appears, complete, only when everything is written
+        return _write_report(datasets, work, thumbnails, seed)
+
+
+def _write_report(datasets: list[DatasetLabels], out: Path, thumbnails: int, seed: int) -> dict:
     plot_dir = out / "plots"
     plot_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -265,5 +269,6 @@ def run_stats(
     options: OpenOptions | None = None,
 ) -> dict:
     """Open each dataset spec ('[NAME=][KIND:]PATH') and write the report to `out_dir`."""
+    check_output_dir(out_dir, "statistics folder")  # before any work
     datasets = [open_dataset(s, options) for s in specs]
     return write_report(datasets, out_dir, thumbnails=thumbnails, seed=seed)
