@@ -32,6 +32,8 @@ def run(args: argparse.Namespace) -> int:
         raise CliError("give --data SPEC and/or --sim2real DATA_DIR")
     if args.limit is not None and args.limit < 1:
         raise CliError(f"--limit must be >= 1, got {args.limit}")
+    if args.workers < 0:
+        raise CliError(f"--workers must be >= 0, got {args.workers}")
     check_predictor_options(args)
     check_output_dir(args.out, "evaluation folder")
     if args.sim2real is not None:

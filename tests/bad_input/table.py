@@ -1091,3 +1091,52 @@ case("usd-scene-missing", lambda w, t: (["simgen", "export", "usd", s(w.ds), "--
                                          s(t / "s.usda")], "ds", [t / "s.usda"]))
 case("usd-bad-suffix", lambda w, t: (["simgen", "export", "usd", s(w.ds), "--scene", "0", "--out", s(t / "s.txt")],
                                      "s.txt", [t / "s.txt"]))
+
+
+# --- options -----------------------------------------------------------------------------------------------------
+
+
+def _option_setup(command: str, extra: list[str], name: str) -> Setup:
+    def setup(w: World, t: Path):
+        base = {
+            "show": ["simgen", "show", s(w.ds), "--index", "0", "--out", s(t / "x.png")],
+            "stats": ["simgen", "stats", s(w.ds), "--out", s(t / "stats")],
+            "export": ["pedrec", "export", s(w.ckpt), "--onnx", s(t / "m.onnx")],
+            "predict": ["pedrec", "predict", s(w.images), "--checkpoint", s(w.ckpt), "--boxes", s(w.boxes), "--out",
+                        s(t / "pr")],
+            "eval": ["pedrec", "eval", "--checkpoint", s(w.ckpt), "--data", s(w.ds), "--out", s(t / "ev"),
+                     "--no-progress"],
+            "train": ["pedrec", "train", "--config", s(w.config), "--out", s(t / "run")],
+        }[command]
+        return base + extra, name, [t / "x.png", t / "stats", t / "m.onnx", t / "pr", t / "ev", t / "run"]
+
+    return setup
+
+
+OPTIONS: dict[str, tuple[str, list[str], str]] = {
+    "show-scale-inf": ("show", ["--scale", "inf"], "--scale"),
+    "show-scale-nan": ("show", ["--scale", "nan"], "--scale"),
+    "show-scale-huge": ("show", ["--scale", "1e9"], "--scale"),
+    "show-scale-zero": ("show", ["--scale", "0"], "--scale"),
+    "stats-thumbnails-negative": ("stats", ["--thumbnails", "-1"], "--thumbnails"),
+    "export-opset-old": ("export", ["--opset", "5"], "--opset"),
+    "export-opset-future": ("export", ["--opset", "99"], "--opset"),
+    "export-batch-zero": ("export", ["--batch", "0"], "--batch"),
+    "predict-threshold-nan": ("predict", ["--threshold", "nan"], "--threshold"),
+    "predict-fovy-nan": ("predict", ["--fovy", "nan"], "--fovy"),
+    "predict-device-banana": ("predict", ["--device", "banana"], "--device"),
+    "predict-device-no-such-gpu": ("predict", ["--device", "cuda:99"], "--device"),
+    "predict-batch-zero": ("predict", ["--batch-size", "0"], "--batch-size"),
+    "predict-threads-negative": ("predict", ["--threads", "-2"], "--threads"),
+    "eval-device-banana": ("eval", ["--device", "banana"], "--device"),
+    "eval-workers-negative": ("eval", ["--workers", "-1"], "--workers"),
+    "eval-limit-zero": ("eval", ["--limit", "0"], "--limit"),
+    "train-epochs-zero": ("train", ["--epochs", "0"], "--epochs"),
+    "train-set-unknown-key": ("train", ["--set", "wings=2"], "wings"),
+    "train-set-negative-batch": ("train", ["--set", "data.batch_size=-1"], "data.batch_size"),
+    "train-set-device-banana": ("train", ["--set", "device=banana"], "device"),
+    "train-set-bad-yaml": ("train", ["--set", "data.train=[1, 2"], "data.train"),
+    "train-set-source-not-mapping": ("train", ["--set", "data.train.0=5"], "data.train"),
+}
+for _id, (_cmd, _extra, _name) in OPTIONS.items():
+    case(f"option-{_id}", _option_setup(_cmd, _extra, _name))
