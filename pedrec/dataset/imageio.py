@@ -25,19 +25,28 @@ def encode_image(rgb: np.ndarray, fmt: str = "png", jpeg_quality: int = 92) -> b
 
 def decode_image(data: bytes | np.ndarray, what: str = "image") -> np.ndarray:
     """Decode PNG/JPEG bytes to HxWx3 uint8 RGB; `what` names the source in errors."""
-    buf = np.frombuffer(bytes(data) if not isinstance(data, np.ndarray) else data.tobytes(), dtype=np.uint8)
-    img = cv2.imdecode(buf, cv2.IMREAD_COLOR)
-    if img is None:
-        raise ValueError(f"{what}: not a decodable PNG/JPEG ({buf.size} bytes)")
+    img = _imdecode(data, cv2.IMREAD_COLOR)
+    if img is None or img.ndim != 3:
+        raise ValueError(f"{what}: not a decodable PNG/JPEG ({len(bytes(data))} bytes)")
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
+
+
+def _imdecode(data: bytes | np.ndarray, flags: int) -> np.ndarray | None:
+    """cv2.imdecode, None for anything it cannot decode (it asserts on an empty buffer)."""
+    buf = np.frombuffer(bytes(data) if not isinstance(data, np.ndarray) else data.tobytes(), dtype=np.uint8)
+    if buf.size == 0:
+        return None
+    try:
+        return cv2.imdecode(buf, flags)
+    except cv2.error:
+        return None
 
 
 def decode_map(data: bytes | np.ndarray, what: str = "map") -> np.ndarray:
     """Decode a single-channel PNG (uint8 or uint16) as stored for depth and segmentation maps."""
-    buf = np.frombuffer(bytes(data) if not isinstance(data, np.ndarray) else data.tobytes(), dtype=np.uint8)
-    img = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)
+    img = _imdecode(data, cv2.IMREAD_UNCHANGED)
     if img is None:
-        raise ValueError(f"{what}: not a decodable PNG ({buf.size} bytes)")
+        raise ValueError(f"{what}: not a decodable PNG ({len(bytes(data))} bytes)")
     return img
 
 

@@ -139,6 +139,8 @@ class DatasetReader:
         try:
             return h5py.File(path, "r")
         except OSError as exc:
+            if not os.access(path, os.R_OK) or "Permission denied" in str(exc):
+                raise InputError(f"{path}: Permission denied (cannot read the shard)", path=path) from None
             raise InputError(f"{path}: cannot open shard: truncated or not HDF5 ({_h5_reason(exc)})",
                              detail=str(exc), path=path) from None
 

@@ -1140,3 +1140,36 @@ OPTIONS: dict[str, tuple[str, list[str], str]] = {
 }
 for _id, (_cmd, _extra, _name) in OPTIONS.items():
     case(f"option-{_id}", _option_setup(_cmd, _extra, _name))
+
+
+# --- unreadable files (only where permissions bind: not for root) ---------------------------------------------
+
+
+def _unreadable_setup(which: str) -> Setup:
+    def setup(w: World, t: Path):
+        d = copy_tree(w.ds, t / "ds")
+        target = {"manifest": d / "manifest.json", "shard": d / "shards" / "000000.h5"}.get(which)
+        if which == "checkpoint":
+            target = t / "c.pt"
+            shutil.copy(w.ckpt, target)
+            argv = ["pedrec", "export", s(target), "--onnx", s(t / "m.onnx")]
+        elif which == "config":
+            target = t / "c.yaml"
+            shutil.copy(w.config, target)
+            argv = ["pedrec", "train", "--config", s(target), "--out", s(t / "run")]
+        elif which == "boxes":
+            target = t / "b.json"
+            shutil.copy(w.boxes, target)
+            argv = ["pedrec", "predict", s(w.images), "--checkpoint", s(w.ckpt), "--boxes", s(target), "--out",
+                    s(t / "pr")]
+        else:
+            argv = ["simgen", "show", s(d), "--index", "0", "--out", s(t / "x.png")]
+        target.chmod(0)
+        return argv, target.name, [t / "m.onnx", t / "run", t / "pr", t / "x.png"]
+
+    return setup
+
+
+if hasattr(os, "geteuid") and os.geteuid() != 0:  # root reads any file, so the case cannot be made there
+    for _which in ("manifest", "shard", "checkpoint", "config", "boxes"):
+        case(f"unreadable-{_which}", _unreadable_setup(_which))
