@@ -89,11 +89,16 @@ def load_json(path: str | Path, what: str) -> Any:
 _NUMBER_TYPES = (int, float)
 
 
-def number_list(value: Any, n: int | None, file: str | Path, where: str, field: str) -> list[float]:
-    """`value` as a list of `n` finite numbers (JSON booleans and strings are not numbers), or an InputError
-    naming the file, the entry and the field. ``n=None`` accepts any length."""
+#: Largest pixel coordinate or size a label may hold: beyond it no image holds the point (and float32 overflows).
+MAX_PIXELS = 1e6
+
+
+def number_list(value: Any, n: int | None, file: str | Path, where: str, field: str,
+                limit: float = MAX_PIXELS) -> list[float]:
+    """`value` as a list of `n` finite numbers within +-`limit` (JSON booleans and strings are not numbers), or an
+    InputError naming the file, the entry and the field. ``n=None`` accepts any length."""
     if type(value) is list and (n is None or len(value) == n) and all(type(v) in _NUMBER_TYPES for v in value):
-        if all(map(math.isfinite, value)):
+        if all(-limit <= v <= limit for v in value):  # False for NaN
             return value
     if not isinstance(value, list):
         raise InputError(f"{file}: {where}: {field} must be a list of {n or 'some'} numbers (got {describe(value)})",
@@ -103,6 +108,8 @@ def number_list(value: Any, n: int | None, file: str | Path, where: str, field: 
     for i, v in enumerate(value):
         if isinstance(v, bool) or not isinstance(v, _NUMBER_TYPES) or not math.isfinite(v):
             raise InputError(f"{file}: {where}: {field}[{i}] must be a finite number (got {describe(v)})", path=file)
+        if abs(v) > limit:
+            raise InputError(f"{file}: {where}: {field}[{i}] = {v!r} is beyond {limit:g}", path=file)
     return value
 
 

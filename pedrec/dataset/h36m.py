@@ -70,9 +70,16 @@ def load_cameras(path: str | Path) -> dict[tuple[str, str], dict]:
         for field in ("f", "c"):
             if field not in cam:
                 raise ValueError(f"{p}: camera {key!r} has no field {field!r}")
-        out[(str(key[0]), str(key[1]))] = {
-            k: (np.asarray(v, dtype=np.float64).reshape(-1) if k in _CAMERA_ARRAYS else v) for k, v in cam.items()
-        }
+        try:
+            params = {k: (np.asarray(v, dtype=np.float64).reshape(-1) if k in _CAMERA_ARRAYS else v)
+                      for k, v in cam.items()}
+        except (TypeError, ValueError):
+            arrays = sorted(_CAMERA_ARRAYS & set(cam))
+            raise ValueError(f"{p}: camera {key!r}: {arrays} must be numeric arrays") from None
+        for field in ("f", "c"):
+            if params[field].size < 2 or not np.all(np.isfinite(params[field][:2])):
+                raise ValueError(f"{p}: camera {key!r}: field {field!r} must hold 2 finite numbers")
+        out[(str(key[0]), str(key[1]))] = params
     return out
 
 
@@ -164,6 +171,11 @@ class H36M(SampleList):
         # To PedRec joints: 2D as given, 3D metres -> mm with y flipped to point up.
         flag2d = part[..., 2] > 0 if part.shape[2] > 2 else np.ones(part.shape[:2], dtype=bool)
         flag3d = S[..., 3] > 0 if S.shape[2] > 3 else np.ones(S.shape[:2], dtype=bool)
+        if not (np.all(np.isfinite(part[..., :2][flag2d])) and np.all(np.isfinite(S[..., :3][flag3d]))):
+            raise ValueError(f"{path}: fields 'part' and 'S' hold NaN or infinite values at labelled joints")
+        empty = np.flatnonzero(~flag2d.any(axis=1))
+        if len(empty):
+            raise ValueError(f"{path}: entry {int(empty[0])} ({self._names[int(empty[0])]}) has no labelled 2D joint")
         cam = S[..., :3] * np.array([1000.0, -1000.0, 1000.0])
         j2 = np.zeros((n, NUM_JOINTS, 2))
         j3 = np.zeros((n, NUM_JOINTS, 3))

@@ -58,7 +58,7 @@ def load_coco_gt(gt: str | Path | dict) -> dict:
             raise InputError(f"{where}: {at} has {n} keypoint values, not 51", path=where)
         number_list(ann["keypoints"], 51, where, at, "keypoints")
         number_list(ann["bbox"], 4, where, at, "bbox")
-        number_list([ann["area"]], 1, where, at, "area")
+        number_list([ann["area"]], 1, where, at, "area", limit=1e13)
         ann.setdefault("iscrowd", 0)
         ann.setdefault("category_id", person)
         ann.setdefault("num_keypoints", int(np.count_nonzero(np.asarray(ann["keypoints"])[2::3] > 0)))
