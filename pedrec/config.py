@@ -97,7 +97,8 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     try:
         value = yaml.safe_load(raw) if raw.strip() else ""
     except yaml.YAMLError as exc:
-        raise ConfigError("--set", key, f"value {raw!r} is not valid YAML ({exc})") from None
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError("--set", key, f"value {raw!r} is not valid YAML ({problem})") from None
     return key.split("."), value
 
 
