@@ -17,10 +17,14 @@ from pathlib import Path
 from typing import IO, Any
 
 
-def _default_mode() -> int:
+def _umask() -> int:
     umask = os.umask(0)
     os.umask(umask)
-    return 0o666 & ~umask
+    return umask
+
+
+def _default_mode() -> int:
+    return 0o666 & ~_umask()
 
 
 @contextmanager
@@ -141,7 +145,11 @@ def check_output_file(path: str | os.PathLike, what: str = "output file") -> Pat
         raise InputError(f"{p}: is a folder, expected a file name for the {what}", path=p)
     if str(path).endswith(("/", os.sep)):
         raise InputError(f"{p}: names a folder, expected a file name for the {what}", path=p)
-    check_output_dir(p.parent, f"folder of the {what}")
+    parent = p.parent if p.parent.exists() else _existing_ancestor(p)
+    if not parent.is_dir():
+        raise InputError(f"{parent}: is a file, so the {what} {p} cannot be written there", path=parent)
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"{parent}: not writable, so the {what} {p} cannot be written there", path=parent)
     return p
 
 
@@ -174,9 +182,3 @@ def atomic_dir(path: str | os.PathLike) -> Iterator[Path]:
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
-
-
-def _umask() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return umask
