@@ -9,7 +9,8 @@ import sys
 from tests.conftest import REPO_ROOT
 
 # Core modules and packages (every submodule of a package is checked).
-CORE = ["pedrec.skeleton", "pedrec.geometry", "pedrec.config", "pedrec.codecs", "pedrec.atomic", "pedrec.dataset",
+CORE = ["pedrec.skeleton", "pedrec.geometry", "pedrec.config", "pedrec.codecs", "pedrec.atomic", "pedrec.errors",
+        "pedrec.boxes", "pedrec.dataset",
         "pedrec.transforms", "pedrec.eval.metrics", "pedrec.eval.coco_eval", "pedrec.eval.summary",
         "pedrec.eval.breakdown", "pedrec.eval.tables", "pedrec.eval.decode", "pedrec.eval.labels", "pedrec.eval.report",
         "pedrec.draw"]
