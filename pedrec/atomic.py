@@ -17,10 +17,14 @@ from pathlib import Path
 from typing import IO, Any
 
 
-def _default_mode() -> int:
+def _umask() -> int:
     umask = os.umask(0)
     os.umask(umask)
-    return 0o666 & ~umask
+    return umask
+
+
+def _default_mode() -> int:
+    return 0o666 & ~_umask()
 
 
 @contextmanager
@@ -105,3 +109,76 @@ def atomic_write_json(path: str | os.PathLike, obj: Any, *, nan_as_null: bool = 
     if nan_as_null:
         obj, dumps_kwargs["allow_nan"] = finite_json(obj), False
     return atomic_write(path, json.dumps(obj, **dumps_kwargs) + "\n")
+
+
+def _existing_ancestor(path: Path) -> Path:
+    for p in path.parents:
+        if p.exists():
+            return p
+    return Path(".")
+
+
+def check_output_dir(path: str | os.PathLike, what: str = "output folder") -> Path:
+    """Check, before any work, that `path` can be (or is) a folder to write into; InputError naming it if not."""
+    from pedrec.errors import InputError
+
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise InputError(f"{p}: is an existing file, expected a folder for the {what}", path=p)
+    if not p.exists():
+        parent = _existing_ancestor(p)
+        if not parent.is_dir():
+            raise InputError(f"{parent}: is a file, so the {what} {p} cannot be created there", path=parent)
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise InputError(f"{parent}: not writable, so the {what} {p} cannot be created there", path=parent)
+    elif not os.access(p, os.W_OK | os.X_OK):
+        raise InputError(f"{p}: the {what} is not writable", path=p)
+    return p
+
+
+def check_output_file(path: str | os.PathLike, what: str = "output file") -> Path:
+    """Check, before any work, that a file can be written at `path` (not a folder, its folder creatable)."""
+    from pedrec.errors import InputError
+
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(f"{p}: is a folder, expected a file name for the {what}", path=p)
+    if str(path).endswith(("/", os.sep)):
+        raise InputError(f"{p}: names a folder, expected a file name for the {what}", path=p)
+    parent = p.parent if p.parent.exists() else _existing_ancestor(p)
+    if not parent.is_dir():
+        raise InputError(f"{parent}: is a file, so the {what} {p} cannot be written there", path=parent)
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"{parent}: not writable, so the {what} {p} cannot be written there", path=parent)
+    return p
+
+
+@contextmanager
+def atomic_dir(path: str | os.PathLike) -> Iterator[Path]:
+    """Yield a temporary folder for outputs that become `path` when the block ends without an error.
+
+    The temporary folder sits in the nearest existing folder above `path` (same file system, so the final
+    step is a rename). If `path` already exists, the new files are moved into it, replacing files of the
+    same name. On an error the temporary folder is removed and `path` is left as it was: nothing half-written.
+    """
+    import shutil
+
+    path = Path(path)
+    check_output_dir(path)
+    anchor = _existing_ancestor(path) if not path.exists() else path.parent
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".partial", dir=anchor))
+    try:
+        yield tmp
+        os.chmod(tmp, 0o777 & ~_umask())
+        if not path.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(tmp, path)
+        else:
+            for entry in sorted(tmp.iterdir()):
+                target = path / entry.name
+                if target.is_dir() and not target.is_symlink():
+                    shutil.rmtree(target)
+                os.replace(entry, target)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)

@@ -18,16 +18,18 @@ from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_
 
 import yaml
 
+from pedrec.errors import InputError
+
 T = TypeVar("T")
 INHERIT_KEY = "inherit"
 
 
-class ConfigError(ValueError):
+class ConfigError(InputError):
     """A config problem; the message starts with the source file and the dotted key path."""
 
     def __init__(self, source: str, key: str, message: str):
         self.source, self.key = source, key
-        super().__init__(f"{source}: {key or '<root>'}: {message}")
+        super().__init__(f"{source}: {key or '<root>'}: {message}", path=source)
 
 
 # --- loading ----------------------------------------------------------------------------------
@@ -36,10 +38,14 @@ class ConfigError(ValueError):
 def read_yaml(path: str | os.PathLike) -> dict:
     """Read a YAML mapping with yaml.safe_load; errors name the file (and line for syntax errors)."""
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError(str(path), "", "is a directory, expected a YAML config file")
     if not path.is_file():
-        raise FileNotFoundError(f"config file not found: {path}")
+        raise FileNotFoundError(f"{path}: config file not found")
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ConfigError(str(path), "", f"not UTF-8 text (byte {exc.start}), not a YAML config") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else "?"
@@ -91,7 +97,8 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     try:
         value = yaml.safe_load(raw) if raw.strip() else ""
     except yaml.YAMLError as exc:
-        raise ConfigError("--set", key, f"value {raw!r} is not valid YAML ({exc})") from None
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError("--set", key, f"value {raw!r} is not valid YAML ({problem})") from None
     return key.split("."), value
 
 

@@ -13,10 +13,9 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-import h5py
 import numpy as np
 
-from pedrec.atomic import atomic_write
+from pedrec.atomic import atomic_write, check_output_file
 from pedrec.dataset.imageio import encode_image
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import project
@@ -61,8 +60,7 @@ def frame_records(reader: DatasetReader, index: int) -> list[int]:
         raise ValueError(f"record index {index} out of range: {reader.root} has {n} records (0..{n - 1})")
     shard, local = reader.locate(index)
     offset = sum(s.records for s in reader.shards[:shard])
-    with h5py.File(reader.root / reader.shards[shard].name, "r") as f:
-        frames = f["persons/frame"][()]
+    frames = reader.shard_field(shard, "persons/frame")
     return [offset + int(i) for i in np.flatnonzero(frames == frames[local])]
 
 
@@ -218,7 +216,7 @@ def render_record_frame(reader: DatasetReader, index: int, scale: float = 1.0) -
 
 def show(root: str | os.PathLike, index: int, out: str | os.PathLike, scale: float = 1.0) -> Path:
     """Draw the frame of record `index` of the dataset at `root` and write it as PNG `out` (atomically)."""
-    out = Path(out)
+    out = check_output_file(out, "image")
     reader = open_dataset(root)
     try:
         img = render_record_frame(reader, index, scale)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 
+from pedrec.atomic import check_output_dir
 from pedrec.cli_common import CliError
 from pedrec.commands.predictor_options import add_predictor_options, check_predictor_options, load_args_predictor
 
@@ -31,7 +32,14 @@ def run(args: argparse.Namespace) -> int:
         raise CliError("give --data SPEC and/or --sim2real DATA_DIR")
     if args.limit is not None and args.limit < 1:
         raise CliError(f"--limit must be >= 1, got {args.limit}")
+    if args.workers < 0:
+        raise CliError(f"--workers must be >= 0, got {args.workers}")
     check_predictor_options(args)
+    check_output_dir(args.out, "evaluation folder")
+    if args.sim2real is not None:
+        from pedrec.eval.sim2real import sim2real_files
+
+        sim2real_files(args.sim2real)  # checked before the --data evaluation runs
     if args.data is not None:
         from pedrec.eval.evaluate import evaluate
 

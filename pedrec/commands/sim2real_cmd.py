@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 
+from pedrec.atomic import check_output_dir
 from pedrec.commands.predictor_options import add_predictor_options, check_predictor_options, load_args_predictor
 
 
@@ -25,9 +26,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pedrec.eval.sim2real import sim2real_check
+    from pedrec.dataset.real_persons import read_phi_labels
+    from pedrec.eval.sim2real import sim2real_check, sim2real_files
 
     check_predictor_options(args)
+    check_output_dir(args.out, "sim-to-real folder")
+    sim2real_files(args.data)  # inputs checked before the model is loaded
+    if args.labels is not None:
+        read_phi_labels(args.labels)
     r = sim2real_check(load_args_predictor(args), args.data, args.out, flip_test=args.flip_test,
                        batch_size=args.batch_size, labels_file=args.labels)
     print(f"real 2D: OKS AP {r['real_2d_ap']:.3f}, PCK@0.2 {100 * r['real_pck02']:.1f} % "

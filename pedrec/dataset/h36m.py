@@ -70,9 +70,16 @@ def load_cameras(path: str | Path) -> dict[tuple[str, str], dict]:
         for field in ("f", "c"):
             if field not in cam:
                 raise ValueError(f"{p}: camera {key!r} has no field {field!r}")
-        out[(str(key[0]), str(key[1]))] = {
-            k: (np.asarray(v, dtype=np.float64).reshape(-1) if k in _CAMERA_ARRAYS else v) for k, v in cam.items()
-        }
+        try:
+            params = {k: (np.asarray(v, dtype=np.float64).reshape(-1) if k in _CAMERA_ARRAYS else v)
+                      for k, v in cam.items()}
+        except (TypeError, ValueError):
+            arrays = sorted(_CAMERA_ARRAYS & set(cam))
+            raise ValueError(f"{p}: camera {key!r}: {arrays} must be numeric arrays") from None
+        for field in ("f", "c"):
+            if params[field].size < 2 or not np.all(np.isfinite(params[field][:2])):
+                raise ValueError(f"{p}: camera {key!r}: field {field!r} must hold 2 finite numbers")
+        out[(str(key[0]), str(key[1]))] = params
     return out
 
 
@@ -164,6 +171,11 @@ class H36M(SampleList):
         # To PedRec joints: 2D as given, 3D metres -> mm with y flipped to point up.
         flag2d = part[..., 2] > 0 if part.shape[2] > 2 else np.ones(part.shape[:2], dtype=bool)
         flag3d = S[..., 3] > 0 if S.shape[2] > 3 else np.ones(S.shape[:2], dtype=bool)
+        if not (np.all(np.isfinite(part[..., :2][flag2d])) and np.all(np.isfinite(S[..., :3][flag3d]))):
+            raise ValueError(f"{path}: fields 'part' and 'S' hold NaN or infinite values at labelled joints")
+        empty = np.flatnonzero(~flag2d.any(axis=1))
+        if len(empty):
+            raise ValueError(f"{path}: entry {int(empty[0])} ({self._names[int(empty[0])]}) has no labelled 2D joint")
         cam = S[..., :3] * np.array([1000.0, -1000.0, 1000.0])
         j2 = np.zeros((n, NUM_JOINTS, 2))
         j3 = np.zeros((n, NUM_JOINTS, 3))
@@ -208,17 +220,21 @@ class H36M(SampleList):
             root = path
             npz = root / "annotation_body3d" / f"fps{fps}" / f"h36m_{split}.npz"
             if not npz.is_file():
-                raise FileNotFoundError(f"H36M annotation file not found: {npz} (split {split!r}, fps {fps})")
+                raise FileNotFoundError(f"{npz}: H36M annotation file not found (split {split!r}, fps {fps})")
         elif path.is_file():
             npz, root = path, path.parent.parent.parent
         else:
-            raise FileNotFoundError(f"H36M annotation file or root folder not found: {path}")
+            raise FileNotFoundError(f"{path}: H36M annotation file or root folder not found")
         images = root / "images" if (root / "images").is_dir() else npz.parent
         cameras = root / "annotation_body3d" / "cameras.pkl"
         return cls(npz, images, cameras_file=cameras if cameras.is_file() else None, **kwargs)
 
     def __len__(self) -> int:
         return len(self._names)
+
+    def image_files(self) -> list[Path]:
+        """The image files the samples read, each once."""
+        return [self.image_dir / name for name in dict.fromkeys(self._names)]
 
     def _sample(self, index: int) -> Sample:
         info = self._info[index]

@@ -189,6 +189,19 @@ def persons_table(result: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def sim2real_files(data_dir: str | os.PathLike) -> tuple[Path, Path]:
+    """(coco_sample/test_coco.json, real_persons/persons.json) of the shared data folder; FileNotFoundError naming
+    the first one missing."""
+    data = Path(data_dir)
+    if not data.is_dir():
+        raise FileNotFoundError(f"{data}: sim-to-real data folder not found")
+    coco_json, persons = data / "coco_sample" / "test_coco.json", data / "real_persons" / "persons.json"
+    for p in (coco_json, persons):
+        if not p.is_file():
+            raise FileNotFoundError(f"{p}: sim-to-real data not found")
+    return coco_json, persons
+
+
 def sim2real_check(
     predictor: Predictor,
     data_dir: str | os.PathLike,
@@ -206,11 +219,8 @@ def sim2real_check(
     from pedrec.atomic import atomic_write
     from pedrec.dataset.real_persons import read_phi_labels
 
-    data, out = Path(data_dir), Path(out_dir)
-    coco_json, persons = data / "coco_sample" / "test_coco.json", data / "real_persons" / "persons.json"
-    for p in (coco_json, persons):
-        if not p.is_file():
-            raise FileNotFoundError(f"sim-to-real data not found: {p}")
+    out = Path(out_dir)
+    coco_json, persons = sim2real_files(data_dir)
     if labels_file is None and (persons.parent / "body_phi_dev.json").is_file():
         labels_file = persons.parent / "body_phi_dev.json"
     labels = read_phi_labels(labels_file) if labels_file is not None else None

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pedrec.atomic import check_output_file
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import MUJOCO_CAM_TO_PEDREC
 from pedrec.skeleton import JOINT_NAMES, LIMBS, NUM_JOINTS, ROOT_JOINT
@@ -76,10 +77,14 @@ def joint_paths() -> list[str]:
     return paths
 
 
-def dataset_fps(manifest: dict) -> float:
-    """The frame rate frame_index counts at: manifest config 'fps' when present and positive, else 30."""
+def dataset_fps(manifest: dict, source: str | os.PathLike = "manifest.json") -> float:
+    """The frame rate frame_index counts at: manifest config 'fps' when present, else 30."""
     fps = (manifest.get("config") or {}).get("fps")
-    return float(fps) if isinstance(fps, (int, float)) and fps > 0 else DEFAULT_FPS
+    if fps is None:
+        return DEFAULT_FPS
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0 < fps < float("inf"):
+        raise ValueError(f"{source}: config.fps must be a positive number (got {fps!r})")
+    return float(fps)
 
 
 def camera_to_world_m(cam_to_world_mm: np.ndarray) -> np.ndarray:
@@ -127,10 +132,11 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
     """Write scene `scene_id` of the dataset at `root` as a USD stage `out` (.usda or .usdc/.usd), atomically."""
     from pxr import Gf, Sdf, Usd, UsdGeom, UsdSkel, Vt
 
+    check_output_file(out, "USD stage")
     reader = open_dataset(root)
     try:
         frames = _scene_frames(reader, int(scene_id))
-        fps = dataset_fps(reader.manifest)
+        fps = dataset_fps(reader.manifest, reader.root / "manifest.json")
         frame_index = reader.read_field("frames/frame_index")[frames].astype(np.int64)
         if len(np.unique(frame_index)) != len(frame_index):
             raise ValueError(f"{reader.root}: scene {scene_id} has repeated frame_index values")
