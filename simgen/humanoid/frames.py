@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from pedrec.skeleton import JOINT_NAMES
-from simgen.humanoid.mjcf import SITE_PREFIX
+from simgen.humanoid.skeleton import SITE_PREFIX
 
 PELVIS_BODY = "pelvis"
 HEAD_BODY = "head"

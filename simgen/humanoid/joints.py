@@ -25,19 +25,28 @@ import numpy as np
 
 
 @dataclass(frozen=True)
-class HingeSpec:
-    """One hinge: its name (without side prefix), the body it moves, and its axis for the left side."""
+class Hinge:
+    """One hinge: its name, the body it moves, its axis in that body's frame and the side-less key of its limits.
+
+    The group tables below hold side-less hinges (axes for the left side, ``limit_key`` = name); ``HINGES`` holds
+    the concrete hinges of one actor (side-prefixed names and bodies, mirrored axes on the right)."""
 
     name: str
     body: str
     axis: tuple[float, float, float]
-    sided: bool
+    limit_key: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.limit_key:
+            object.__setattr__(self, "limit_key", self.name)
+
+    def on_side(self, side: str) -> Hinge:
+        """The hinge of one side: ``left_``/``right_`` names and bodies; the right side mirrors the axis."""
+        axis = self.axis if side == "left" else _mirror(self.axis)
+        return Hinge(f"{side}_{self.name}", f"{side}_{self.body}", axis, self.limit_key)
 
 
-def _h(name: str, body: str, axis: tuple[float, float, float], sided: bool = False) -> HingeSpec:
-    return HingeSpec(name, body, axis, sided)
-
-
+_h = Hinge
 _X, _Y, _Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
 _NX, _NY, _NZ = (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0)
 
@@ -57,22 +66,22 @@ _CENTRAL = [
     _h("head_rot", "head", _Z),
 ]
 _ARM = [
-    _h("shoulder_flex", "upper_arm", _NY, True),
-    _h("shoulder_abd", "upper_arm", _X, True),
-    _h("shoulder_rot", "upper_arm", _Z, True),
-    _h("elbow_flex", "forearm", _NY, True),
-    _h("wrist_rot", "hand", _Z, True),
-    _h("wrist_flex", "hand", _NX, True),
-    _h("wrist_dev", "hand", _NY, True),
+    _h("shoulder_flex", "upper_arm", _NY),
+    _h("shoulder_abd", "upper_arm", _X),
+    _h("shoulder_rot", "upper_arm", _Z),
+    _h("elbow_flex", "forearm", _NY),
+    _h("wrist_rot", "hand", _Z),
+    _h("wrist_flex", "hand", _NX),
+    _h("wrist_dev", "hand", _NY),
 ]
 _LEG = [
-    _h("hip_flex", "thigh", _NY, True),
-    _h("hip_abd", "thigh", _X, True),
-    _h("hip_rot", "thigh", _Z, True),
-    _h("knee_flex", "shin", _Y, True),
-    _h("ankle_flex", "foot", _NY, True),
-    _h("ankle_inv", "foot", _NX, True),
-    _h("toe_flex", "toes", _NY, True),
+    _h("hip_flex", "thigh", _NY),
+    _h("hip_abd", "thigh", _X),
+    _h("hip_rot", "thigh", _Z),
+    _h("knee_flex", "shin", _Y),
+    _h("ankle_flex", "foot", _NY),
+    _h("ankle_inv", "foot", _NX),
+    _h("toe_flex", "toes", _NY),
 ]
 
 #: Default joint limits in degrees, keyed by side-less hinge name (both sides share them).
@@ -113,24 +122,8 @@ def _mirror(axis: tuple[float, float, float]) -> tuple[float, float, float]:
     return (-axis[0] + 0.0, axis[1], -axis[2] + 0.0)
 
 
-@dataclass(frozen=True)
-class Hinge:
-    """A concrete hinge of one actor: full name, body name (both without actor prefix), axis, limit key."""
-
-    name: str
-    body: str
-    axis: tuple[float, float, float]
-    limit_key: str
-
-
 def _build_hinges() -> tuple[Hinge, ...]:
-    out = [Hinge(s.name, s.body, s.axis, s.name) for s in _CENTRAL]
-    for group in (_ARM, _LEG):
-        for side in SIDES:
-            for s in group:
-                axis = s.axis if side == "left" else _mirror(s.axis)
-                out.append(Hinge(f"{side}_{s.name}", f"{side}_{s.body}", axis, s.name))
-    return tuple(out)
+    return tuple(_CENTRAL) + tuple(h.on_side(side) for group in (_ARM, _LEG) for side in SIDES for h in group)
 
 
 #: All hinges of one actor in qpos order (after the 7 free-joint coordinates).
