@@ -21,6 +21,7 @@ from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import add_actor
 from simgen.labels.labeler import ActorInfo, LabelSettings, actor_info, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners
+from simgen.labels.skins import SkinFrame
 from simgen.render.renderer import FrameRenderer, RenderSettings
 from simgen.render.sensor import SensorEffects, apply_sensor
 from simgen.scene.camera import CameraPose, xmat_to_quat
@@ -123,7 +124,8 @@ def render_episode(
             cam = plan.cameras[t]
             rgb, seg, depth = renderer.render(data, CAMERA_NAME)
             owner, geom_map = owner_maps(model, seg, infos)
-            rays = RayTester(model, data, cam, owners)
+            skins = SkinFrame(model, renderer.skin_vertices()) if model.nskin else None
+            rays = RayTester(model, data, cam, owners, skins)
             people = []
             for a, info in zip(plan.actors, infos, strict=True):
                 rec = label_actor(
@@ -138,6 +140,7 @@ def render_episode(
                     depth,
                     labels,
                     rays,
+                    skins=skins,
                 )
                 if rec is not None:
                     rec["action"] = action_id[a.actions[t]]

@@ -85,25 +85,27 @@ def validate_body(params: BodyParams) -> None:
             f"BodyParams: leg_ratio + torso_ratio + head_ratio = {1.0 - neck:.3f} leaves a neck ratio of {neck:.3f}, "
             f"outside [{NECK_RATIO_RANGE[0]}, {NECK_RATIO_RANGE[1]}]"
         )
-    unknown = sorted(set(params.joint_limits) - set(DEFAULT_JOINT_LIMITS))
+    validate_joint_limits(params.joint_limits, "BodyParams")
+
+
+def validate_joint_limits(limits: dict[str, tuple[float, float]], owner: str) -> None:
+    """Raise ValueError naming ``<owner>.joint_limits`` and the hinge when the limit table is incomplete or bad."""
+    unknown = sorted(set(limits) - set(DEFAULT_JOINT_LIMITS))
     if unknown:
-        raise ValueError(
-            f"BodyParams.joint_limits: unknown hinge name(s) {unknown}; known: {sorted(DEFAULT_JOINT_LIMITS)}"
-        )
-    missing = sorted(set(DEFAULT_JOINT_LIMITS) - set(params.joint_limits))
+        known = sorted(DEFAULT_JOINT_LIMITS)
+        raise ValueError(f"{owner}.joint_limits: unknown hinge name(s) {unknown}; known: {known}")
+    missing = sorted(set(DEFAULT_JOINT_LIMITS) - set(limits))
     if missing:
-        raise ValueError(f"BodyParams.joint_limits: missing hinge name(s) {missing}")
-    for name, limit in params.joint_limits.items():
+        raise ValueError(f"{owner}.joint_limits: missing hinge name(s) {missing}")
+    for name, limit in limits.items():
         try:
             lo, hi = (float(v) for v in limit)
         except (TypeError, ValueError):
-            raise ValueError(
-                f"BodyParams.joint_limits[{name!r}] must be a (lower, upper) pair, got {limit!r}"
-            ) from None
+            raise ValueError(f"{owner}.joint_limits[{name!r}] must be a (lower, upper) pair, got {limit!r}") from None
         if not (-180.0 <= lo < hi <= 180.0):
-            raise ValueError(f"BodyParams.joint_limits[{name!r}]=({lo}, {hi}) needs -180 <= lower < upper <= 180")
+            raise ValueError(f"{owner}.joint_limits[{name!r}]=({lo}, {hi}) needs -180 <= lower < upper <= 180")
         if not lo <= 0.0 <= hi:
-            raise ValueError(f"BodyParams.joint_limits[{name!r}]=({lo}, {hi}) must contain the rest angle 0")
+            raise ValueError(f"{owner}.joint_limits[{name!r}]=({lo}, {hi}) must contain the rest angle 0")
 
 
 def body_to_dict(params: BodyParams) -> dict[str, object]:

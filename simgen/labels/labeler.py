@@ -4,6 +4,11 @@ The labeler reads joint positions from the humanoid's `pedrec_<joint>` sites, bo
 directions from the humanoid frames, and visibility from the rendered depth and segmentation (see
 simgen.labels.visibility). Everything is converted with pedrec.geometry, the one definition of the
 conventions.
+
+A person's surface is made of *parts*: geoms, or skins (MuJoCo ``<skin>``, e.g. one per body of an Anny mesh).
+Part ids number geoms first, then skins (``ngeom + skin id``); segmentation pixels and ray hits map to them. A
+part belongs to the body it moves with (a geom's body, a skin's most weighted bone), which makes it adjacent to
+the joints on that body, its parent and children; parts in group 2 (bags) belong to the person but to no body.
 """
 
 from __future__ import annotations
@@ -16,8 +21,11 @@ import numpy as np
 from pedrec.geometry import direction_to_angles, project
 from pedrec.skeleton import JOINT_NAMES, NUM_JOINTS, ROOT_JOINT
 from simgen.labels.raycheck import RayTester, geom_owners
+from simgen.labels.skins import SkinFrame, skin_vertices
 from simgen.labels.visibility import BACKGROUND, SCENERY, SURFACE_JOINTS, joint_visibility, visible_box
 from simgen.scene.camera import CameraPose
+
+LOOSE_GROUP = 2  # parts a person carries (simgen.humanoid.skeleton.LOOSE_GROUP): their own, adjacent to no joint
 
 
 @dataclass
@@ -27,9 +35,9 @@ class ActorInfo:
     track_id: int
     prefix: str
     site_ids: np.ndarray  # (26,) site ids of the PedRec joints
-    geom_ids: np.ndarray  # all geoms of the actor
-    adjacent_geoms: list[frozenset[int]]  # per joint: geoms of the site's body, its parent and children
-    adjacency: np.ndarray  # (26, ngeom + 1) bool, the same as a matrix (last column: no geom)
+    geom_ids: np.ndarray  # the actor's drawn geoms
+    adjacent_geoms: list[frozenset[int]]  # per joint: part ids on the site's body, its parent and children
+    adjacency: np.ndarray  # (26, nparts + 1) bool, the same as a matrix (last column: no part)
     surface: np.ndarray  # (26,) bool
     body_id: int = 0
     appearance_id: int = 0
@@ -40,6 +48,14 @@ class ActorInfo:
     # in their geom's frame, with the geom each belongs to
     hull_geoms: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))  # (P,)
     hull_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # (P, 3)
+    skin_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))  # the actor's drawn skins
+
+    @property
+    def part_ids(self) -> np.ndarray:
+        """Part ids of the actor's surface: geom ids, then ngeom + skin id (needs ``self.ngeom``)."""
+        return np.concatenate([self.geom_ids, self.ngeom + self.skin_ids])
+
+    ngeom: int = 0
 
 
 def actor_info(
@@ -69,11 +85,18 @@ def actor_info(
         [g for g in range(model.ngeom) if model.geom_bodyid[g] in bodies and model.geom_group[g] in visible_groups],
         dtype=np.int64,
     )
+    skin_ids, skin_body = _actor_skins(model, bodies, visible_groups)
     children: dict[int, set[int]] = {b: set() for b in bodies}
     for b in bodies:
         if b != root:
             children[int(model.body_parentid[b])].add(b)
-    body_geoms = {b: {int(g) for g in geom_ids if model.geom_bodyid[g] == b} for b in bodies}
+    body_geoms = {
+        b: {int(g) for g in geom_ids if model.geom_bodyid[g] == b and model.geom_group[g] != LOOSE_GROUP}
+        for b in bodies
+    }
+    for s, b in zip(skin_ids, skin_body, strict=True):
+        if b >= 0:
+            body_geoms[b].add(model.ngeom + int(s))
     adjacent = []
     for sid in site_ids:
         b = int(model.site_bodyid[sid])
@@ -82,7 +105,7 @@ def actor_info(
             near.add(int(model.body_parentid[b]))
         adjacent.append(frozenset(g for nb in near if nb in body_geoms for g in body_geoms[nb]))
     surface = np.array([n in SURFACE_JOINTS for n in JOINT_NAMES])
-    adjacency = np.zeros((NUM_JOINTS, model.ngeom + 1), dtype=bool)
+    adjacency = np.zeros((NUM_JOINTS, model.ngeom + model.nskin + 1), dtype=bool)
     for j, geoms in enumerate(adjacent):
         adjacency[j, list(geoms)] = True
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=np.float64)
@@ -108,8 +131,33 @@ def actor_info(
         root_body=root,
         hull_geoms=np.concatenate(hull_geoms) if hull_geoms else np.zeros(0, np.int64),
         hull_points=np.concatenate(hull_points) if hull_points else np.zeros((0, 3)),
+        skin_ids=skin_ids,
+        ngeom=int(model.ngeom),
         **meta,
     )
+
+
+def _actor_skins(model: mujoco.MjModel, bodies: set[int], groups: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """The drawn skins whose bones all lie in ``bodies``, and the body each belongs to (-1 for loose parts)."""
+    ids, owner = [], []
+    for s in range(model.nskin):
+        a, n = int(model.skin_boneadr[s]), int(model.skin_bonenum[s])
+        bone_bodies = np.asarray(model.skin_bonebodyid[a : a + n])
+        if n == 0 or not set(bone_bodies.tolist()) <= bodies or model.skin_group[s] not in groups:
+            continue
+        mass = [
+            float(
+                np.sum(
+                    model.skin_bonevertweight[
+                        model.skin_bonevertadr[b] : model.skin_bonevertadr[b] + model.skin_bonevertnum[b]
+                    ]
+                )
+            )
+            for b in range(a, a + n)
+        ]
+        ids.append(s)
+        owner.append(-1 if model.skin_group[s] == LOOSE_GROUP else int(bone_bodies[int(np.argmax(mass))]))
+    return np.asarray(ids, dtype=np.int64), np.asarray(owner, dtype=np.int64)
 
 
 def _in_subtree(model: mujoco.MjModel, body: int, root: int) -> bool:
@@ -121,23 +169,30 @@ def _in_subtree(model: mujoco.MjModel, body: int, root: int) -> bool:
 
 
 def owner_maps(model: mujoco.MjModel, seg: np.ndarray, actors: list[ActorInfo]) -> tuple[np.ndarray, np.ndarray]:
-    """Segmentation (H,W,2: object id, object type) -> (owner track id map, geom id map)."""
-    objid, objtype = seg[..., 0], seg[..., 1]
-    lut = np.concatenate([[BACKGROUND], geom_owners(model, actors)])  # indexed by object id + 1
-    owner = lut[np.clip(objid, -1, model.ngeom - 1) + 1]
-    geom_map = objid.astype(np.int64)
-    other = (objtype != int(mujoco.mjtObj.mjOBJ_GEOM)) & (objid >= 0)  # e.g. a skin or flex: scenery
-    if other.any():
-        owner[other] = SCENERY
-        geom_map[other] = -1
-    return owner, geom_map
+    """Segmentation (H,W,2: object id, object type) -> (owner track id map, part id map; -1 where no part)."""
+    objid, objtype = seg[..., 0].astype(np.int64), seg[..., 1]
+    part = np.full(objid.shape, -1, dtype=np.int64)
+    geom = (objtype == int(mujoco.mjtObj.mjOBJ_GEOM)) & (objid >= 0)
+    skin = (objtype == int(mujoco.mjtObj.mjOBJ_SKIN)) & (objid >= 0)
+    part[geom] = objid[geom]
+    part[skin] = model.ngeom + objid[skin]
+    lut = np.concatenate([[BACKGROUND], geom_owners(model, actors)])  # indexed by part id + 1
+    owner = lut[part + 1]
+    owner[(objid >= 0) & ~geom & ~skin] = SCENERY  # e.g. a flex
+    return owner, part
 
 
-def full_box(model: mujoco.MjModel, data: mujoco.MjData, actor: ActorInfo, camera: CameraPose) -> np.ndarray:
-    """Box (x, y, w, h) of the actor's whole projected body (meshes, else geom bounding boxes), unclipped."""
+def full_box(
+    model: mujoco.MjModel, data: mujoco.MjData, actor: ActorInfo, camera: CameraPose, skins: SkinFrame | None = None
+) -> np.ndarray:
+    """Box (x, y, w, h) of the actor's whole projected body (meshes, skinned vertices, else geom bounding boxes),
+    unclipped."""
     g = actor.hull_geoms
     R = data.geom_xmat[g].reshape(-1, 3, 3)
     world = data.geom_xpos[g] + np.einsum("pij,pj->pi", R, actor.hull_points)
+    if len(actor.skin_ids):
+        skins = skins if skins is not None else SkinFrame(model, skin_vertices(model, data))
+        world = np.concatenate([world, *(skins.skin_points(int(s)) for s in actor.skin_ids)])
     cam = camera.world_to_cam_mm(world)
     cam = cam[cam[:, 2] > 1.0]
     if len(cam) == 0:
@@ -166,11 +221,13 @@ def label_actor(
     settings: LabelSettings = LabelSettings(),
     rays: RayTester | None = None,
     diagnostics: dict | None = None,
+    skins: SkinFrame | None = None,
 ) -> dict | None:
     """All person fields of one actor in one frame, or None when the actor is not usefully in view.
 
     `rays` settles the visibility of joints on silhouette edges exactly (see simgen.labels.visibility);
-    `diagnostics`, if given, receives the per-joint `edge` mask of those joints.
+    `diagnostics`, if given, receives the per-joint `edge` mask of those joints; `skins` the frame's skinned
+    vertices (the renderer's; numpy skinning of ``data`` if not given).
     """
     sites = data.site_xpos[actor.site_ids]
     joints_cam = camera.world_to_cam_mm(sites)
@@ -208,7 +265,7 @@ def label_actor(
     return {
         "track_id": actor.track_id,
         "bbox": box,
-        "bbox_full": full_box(model, data, actor, camera),
+        "bbox_full": full_box(model, data, actor, camera, skins if skins is not None else getattr(rays, "skins", None)),
         "joints_2d": uv,
         "joints_3d_cam": joints_cam,
         "joints_3d": joints_cam - joints_cam[ROOT_JOINT],

@@ -1,5 +1,6 @@
-"""Exact per-joint occlusion with mujoco.mj_ray: settles joints on silhouette edges for the labeller, and
-serves as the independent cross-check of the depth/segmentation labels in the tests."""
+"""Exact per-joint occlusion by ray casting: settles joints on silhouette edges for the labeller, and serves as
+the independent cross-check of the depth/segmentation labels in the tests. Geoms are hit with mujoco.mj_ray,
+skins (which mj_ray does not see) with their skinned triangles (simgen.labels.skins)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import mujoco
 import numpy as np
 
 from pedrec.geometry import project
+from simgen.labels.skins import SkinFrame, skin_vertices
 from simgen.labels.visibility import BACKGROUND, SCENERY, JointVisibility, classify_joint
 from simgen.scene.camera import CameraPose
 
@@ -15,13 +17,26 @@ DRAWN_GROUPS = np.array([1, 1, 1, 0, 0, 0], dtype=np.uint8)
 
 
 class RayTester:
-    """Casts rays from the camera centre through joint sites and classifies the first drawn surface hit."""
+    """Casts rays from the camera centre through joint sites and classifies the first drawn surface hit.
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, camera: CameraPose, geom_owner: np.ndarray):
+    ``skins``: the frame's skinned triangles (numpy skinning of ``data`` when the model has skins and none are
+    given)."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        camera: CameraPose,
+        geom_owner: np.ndarray,
+        skins: SkinFrame | None = None,
+    ):
         self.model, self.data, self.camera = model, data, camera
-        self.geom_owner = geom_owner  # (ngeom,) track id per geom, SCENERY for the rest
+        self.geom_owner = geom_owner  # (ngeom + nskin,) track id per part, SCENERY for the rest
         self.forward = -camera.xmat[:, 2]
         self._geomid = np.zeros(1, dtype=np.int32)
+        if skins is None and model.nskin:
+            skins = SkinFrame(model, skin_vertices(model, data))
+        self.skins = skins
 
     def classify(
         self, site_pos: np.ndarray, joint_depth_m: float, surface: bool, track_id: int, adjacent: frozenset[int]
@@ -29,26 +44,33 @@ class RayTester:
         vec = np.asarray(site_pos, dtype=np.float64) - self.camera.position
         unit = vec / np.linalg.norm(vec)
         hit = mujoco.mj_ray(self.model, self.data, self.camera.position, unit, DRAWN_GROUPS, 1, -1, self._geomid)
+        g = int(self._geomid[0])
+        if self.skins is not None:
+            dist, skin = self.skins.ray(self.camera.position, unit)
+            if skin >= 0 and (hit < 0 or dist < hit):
+                hit, g = dist, self.model.ngeom + skin
         if hit < 0:
             return classify_joint(joint_depth_m, surface, BACKGROUND, -1, np.inf, track_id, adjacent)
-        g = int(self._geomid[0])
         return classify_joint(
             joint_depth_m, surface, int(self.geom_owner[g]), g, hit * float(unit @ self.forward), track_id, adjacent
         )
 
 
 def geom_owners(model: mujoco.MjModel, actors: list) -> np.ndarray:
-    owner = np.full(model.ngeom, SCENERY, dtype=np.int64)
+    """Track id per part (geoms, then skins: ngeom + nskin entries), SCENERY for parts of no actor."""
+    owner = np.full(model.ngeom + model.nskin, SCENERY, dtype=np.int64)
     for a in actors:
         owner[a.geom_ids] = a.track_id
+        owner[model.ngeom + np.asarray(getattr(a, "skin_ids", []), dtype=np.int64)] = a.track_id
     return owner
 
 
 def ray_visibility(
-    model: mujoco.MjModel, data: mujoco.MjData, actor, actors: list, camera: CameraPose
+    model: mujoco.MjModel, data: mujoco.MjData, actor, actors: list, camera: CameraPose, skins: SkinFrame | None = None
 ) -> JointVisibility:
-    """Visibility of `actor`'s joints from rays alone (every joint, not only those on edges)."""
-    tester = RayTester(model, data, camera, geom_owners(model, actors))
+    """Visibility of `actor`'s joints from rays alone (every joint, not only those on edges); skins are skinned
+    in numpy from ``data`` unless given, so this does not depend on the renderer."""
+    tester = RayTester(model, data, camera, geom_owners(model, actors), skins)
     sites = data.site_xpos[actor.site_ids]
     cam = camera.world_to_cam_mm(sites)
     uv = project(cam, camera.K)

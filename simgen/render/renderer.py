@@ -64,6 +64,12 @@ class FrameRenderer:
             r.disable_depth_rendering()
         return rgb, seg, depth
 
+    def skin_vertices(self) -> np.ndarray:
+        """(nskinvert, 3) world positions of the skin vertices MuJoCo drew in the last ``render`` (its own skinning),
+        in ``model.skin_vertadr`` layout."""
+        n = int(self.model.nskinvert)
+        return np.array(self.renderer.scene.skinvert[: 3 * n], dtype=np.float64).reshape(n, 3)
+
     def close(self) -> None:
         self.renderer.close()
 

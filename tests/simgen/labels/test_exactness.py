@@ -1,5 +1,6 @@
 """Exactness of the rendered labels: projection vs rendered markers, orientation under rotation, occlusion
-flags vs an independent mj_ray test."""
+flags vs an independent ray test (mj_ray for geoms, the numpy-skinned triangles for skins), on both body models:
+the lofted meshes and the skinned Anny bodies."""
 
 import mujoco
 import numpy as np
@@ -9,25 +10,33 @@ from pedrec.geometry import angular_error, project
 from pedrec.skeleton import JOINT_INDEX, NUM_JOINTS
 from simgen.episode import CAMERA_NAME, ActorPlan, EpisodePlan, actor_infos, build_scene, pose_frame
 from simgen.humanoid.appearance import sample_appearance
+from simgen.humanoid.bodies.anny import sample_anny_body
 from simgen.humanoid.body import sample_body
 from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, actor_qpos_slice
 from simgen.labels.labeler import LabelSettings, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners, ray_visibility
+from simgen.labels.skins import SkinFrame
 from simgen.render.renderer import FrameRenderer, RenderSettings
 from simgen.render.sensor import SensorEffects
 from simgen.scene.camera import CameraPose, look_at, xmat_to_quat
 from simgen.scene.world import EnvironmentParams, Prop
 
 W, H = 640, 480
+SAMPLERS = {"lofted": sample_body, "anny": sample_anny_body}
 
 
-def _plan(env, n_actors, frames, placer, cam_fn):
+@pytest.fixture(params=sorted(SAMPLERS))
+def body_model(request):
+    return request.param
+
+
+def _plan(env, n_actors, frames, placer, cam_fn, body_model="lofted"):
     actors = [
         ActorPlan(
             f"p{k}/",
             k,
-            sample_body(k + 3),
+            SAMPLERS[body_model](k + 3),
             sample_appearance(k),
             np.zeros((frames, ACTOR_NQ)),
             ["stand"] * frames,
@@ -55,25 +64,33 @@ def _label(plan, model, data, t, infos, renderer, use_rays=True, diagnostics=Non
     pose_frame(model, data, plan, t)
     rgb, seg, depth = renderer.render(data, CAMERA_NAME)
     owner, geom_map = owner_maps(model, seg, infos)
-    rays = RayTester(model, data, plan.cameras[t], geom_owners(model, infos)) if use_rays else None
+    skins = SkinFrame(model, renderer.skin_vertices()) if model.nskin else None
+    rays = RayTester(model, data, plan.cameras[t], geom_owners(model, infos), skins) if use_rays else None
     out = []
     for a, info in zip(plan.actors, infos, strict=True):
         diag = {} if diagnostics is not None else None
         forward, head = body_forward(model, data, a.prefix), head_forward(model, data, a.prefix)
         settings = LabelSettings(1, 1)
         out.append(
-            label_actor(model, data, info, plan.cameras[t], forward, head, owner, geom_map, depth, settings, rays, diag)
+            label_actor(
+                model, data, info, plan.cameras[t], forward, head, owner, geom_map, depth, settings, rays, diag, skins
+            )
         )
         if diagnostics is not None:
             diagnostics.append(diag.get("edge"))
     return out
 
 
-def test_projection_matches_rendered_markers():
+def test_projection_matches_rendered_markers(body_model):
     pos = np.array([0.3, -3.2, 1.2])
     cam = CameraPose(pos, look_at(pos, [0.0, 0.0, 1.0]), 55.0, W, H)
     plan, model = _plan(
-        EnvironmentParams(layout="plaza", shadows=False), 1, 2, lambda k, t, q: _yaw(q, 60 + 90 * t), lambda t: cam
+        EnvironmentParams(layout="plaza", shadows=False),
+        1,
+        2,
+        lambda k, t, q: _yaw(q, 60 + 90 * t),
+        lambda t: cam,
+        body_model,
     )
     data = mujoco.MjData(model)
     # A scene with just one marker sphere and the same camera; the marker is moved onto each joint site.
@@ -103,7 +120,7 @@ def test_projection_matches_rendered_markers():
     assert rms < 0.25, f"projection vs rendered marker RMS {rms:.3f} px"
 
 
-def test_rotating_actor_changes_phi_by_exactly_d_and_head_tilt_raises_theta():
+def test_rotating_actor_changes_phi_by_exactly_d_and_head_tilt_raises_theta(body_model):
     pos = np.array([0.0, -6.0, 1.0])
     cam = CameraPose(pos, look_at(pos, [0.0, 0.0, 1.0]), 50.0, W, H)  # level camera: world up = camera up
     yaws = [10.0, 47.0, 133.5, 250.0, 359.0]
@@ -115,7 +132,9 @@ def test_rotating_actor_changes_phi_by_exactly_d_and_head_tilt_raises_theta():
             q[flex] = np.radians(25.0)  # tilt the head down
         return q
 
-    plan, model = _plan(EnvironmentParams(layout="plaza", shadows=False), 1, len(yaws) + 1, placer, lambda t: cam)
+    plan, model = _plan(
+        EnvironmentParams(layout="plaza", shadows=False), 1, len(yaws) + 1, placer, lambda t: cam, body_model
+    )
     data = mujoco.MjData(model)
     infos = actor_infos(model, plan)
     with FrameRenderer(model, RenderSettings(W, H, shadow_size=0)) as r:
@@ -130,7 +149,7 @@ def test_rotating_actor_changes_phi_by_exactly_d_and_head_tilt_raises_theta():
     assert recs[-1]["body_orientation"][0] == pytest.approx(recs[len(yaws) - 1]["body_orientation"][0], abs=1e-6)
 
 
-def test_occlusion_flags_agree_with_ray_test():
+def test_occlusion_flags_agree_with_ray_test(body_model):
     props = [
         Prop("car", 1.5, 2.0, 0.0, 1.0, (0.6, 0.1, 0.1)),
         Prop("pole", -0.8, 1.2),
@@ -138,7 +157,7 @@ def test_occlusion_flags_agree_with_ray_test():
         Prop("tree", -2.5, 3.5),
     ]
     env = EnvironmentParams(layout="street", props=props, shadows=False)
-    frames = 6
+    frames = 8
     rng = np.random.default_rng(0)
     limits = sample_body(0).joint_limits
 
@@ -154,7 +173,7 @@ def test_occlusion_flags_agree_with_ray_test():
         pos = np.array([-0.5 + 0.4 * t, -4.0, 1.0 + 0.1 * t])
         return CameraPose(pos, look_at(pos, [0.0, 3.0, 0.8]), 60.0, W, H)
 
-    plan, model = _plan(env, 4, frames, placer, cam_fn)
+    plan, model = _plan(env, 4, frames, placer, cam_fn, body_model)
     data = mujoco.MjData(model)
     infos = actor_infos(model, plan)
     agree = total = occluded = self_occluded = edges = pixel_agree = pixel_total = 0
@@ -187,7 +206,7 @@ def test_occlusion_flags_agree_with_ray_test():
     assert edges / total < 0.15, f"{edges}/{total} joints needed a ray: the maps should decide most joints"
 
 
-def test_nose_hidden_from_behind():
+def test_nose_hidden_from_behind(body_model):
     pos = np.array([0.0, -4.0, 1.5])
     cam = CameraPose(pos, look_at(pos, [0.0, 0.0, 1.2]), 50.0, W, H)
     # yaw 90: facing +y, away from the camera -> the face joints are self-occluded, the back ones visible
@@ -197,6 +216,7 @@ def test_nose_hidden_from_behind():
         2,
         lambda k, t, q: _yaw(q, 90.0 if t == 0 else -90.0),
         lambda t: cam,
+        body_model,
     )
     data = mujoco.MjData(model)
     infos = actor_infos(model, plan)

@@ -1,0 +1,139 @@
+"""Skinned surfaces (MuJoCo ``<skin>``) for the labels: their world vertices per frame and exact ray hits.
+
+MuJoCo skins the vertices itself when it draws (``mjv_updateScene``); ``FrameRenderer.skin_vertices`` hands
+those over. ``skin_vertices`` computes the same linear blend skinning in numpy from the model and ``data``
+(body poses), for labels without a renderer and as the independent check: for every bone b of a skin with bind
+pose (p_b, q_b) and world pose (x_b, R_b), a vertex v moves to sum_b w_b (R_b R(q_b)^T (v - p_b) + x_b).
+``mj_ray`` does not hit skins, so ``SkinFrame.ray`` intersects the skinned triangles (Moller-Trumbore).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+
+class SkinPoser:
+    """Numpy linear blend skinning of all skins of a model (MuJoCo's formula), vertices in ``skin_vertadr`` layout."""
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.nvert = int(model.nskinvert)
+        vid, bone, weight = [], [], []
+        for s in range(model.nskin):
+            vadr = int(model.skin_vertadr[s])
+            for b in range(int(model.skin_boneadr[s]), int(model.skin_boneadr[s] + model.skin_bonenum[s])):
+                a, n = int(model.skin_bonevertadr[b]), int(model.skin_bonevertnum[b])
+                vid.append(vadr + model.skin_bonevertid[a : a + n])
+                bone.append(np.full(n, b))
+                weight.append(model.skin_bonevertweight[a : a + n])
+        self.vid = np.concatenate(vid) if vid else np.zeros(0, np.int64)
+        self.bone = np.concatenate(bone) if bone else np.zeros(0, np.int64)
+        w = np.concatenate(weight).astype(np.float64) if weight else np.zeros(0)
+        total = np.bincount(self.vid, weights=w, minlength=self.nvert)
+        self.weight = w / np.maximum(total[self.vid], 1e-12)
+        bind_rot = np.zeros((model.nskinbone, 9))
+        for b in range(model.nskinbone):
+            mujoco.mju_quat2Mat(bind_rot[b], model.skin_bonebindquat[b])
+        r = bind_rot.reshape(-1, 3, 3)[self.bone]
+        vert = np.asarray(model.skin_vert, dtype=np.float64).reshape(-1, 3)
+        # bind-frame coordinates of every (vertex, bone) entry: R(q_b)^T (v - p_b), fixed
+        self.local = np.einsum("eji,ej->ei", r, vert[self.vid] - model.skin_bonebindpos[self.bone])
+        self.body = np.asarray(model.skin_bonebodyid)[self.bone]
+
+    def __call__(self, data: mujoco.MjData) -> np.ndarray:
+        """(nskinvert, 3) world positions of every skin vertex for the body poses in ``data``."""
+        R = data.xmat[self.body].reshape(-1, 3, 3)
+        world = np.einsum("eij,ej->ei", R, self.local) + data.xpos[self.body]
+        out = np.zeros((self.nvert, 3))
+        for k in range(3):
+            out[:, k] = np.bincount(self.vid, weights=self.weight * world[:, k], minlength=self.nvert)
+        return out
+
+
+_CACHE: dict[tuple[int, str], tuple[mujoco.MjModel, object]] = {}
+
+
+def per_model(model: mujoco.MjModel, kind: str, make):
+    """A value computed once per model object (a few recent models are kept)."""
+    key = (id(model), kind)
+    hit = _CACHE.get(key)
+    if hit is not None and hit[0] is model:
+        return hit[1]
+    value = make(model)
+    _CACHE[key] = (model, value)
+    while len(_CACHE) > 16:
+        _CACHE.pop(next(iter(_CACHE)))
+    return value
+
+
+def skin_vertices(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """World vertices of all skins (numpy linear blend skinning, as MuJoCo draws them)."""
+    return per_model(model, "poser", SkinPoser)(data)
+
+
+class SkinFrame:
+    """The skinned triangles of one frame: ``vertices`` (nskinvert, 3) world positions in ``skin_vertadr`` layout."""
+
+    def __init__(self, model: mujoco.MjModel, vertices: np.ndarray) -> None:
+        self.model = model
+        self.vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
+        self._faces = per_model(model, "faces", _skin_faces)
+        self._boxes: np.ndarray | None = None
+
+    def skin_points(self, skin: int) -> np.ndarray:
+        a, n = int(self.model.skin_vertadr[skin]), int(self.model.skin_vertnum[skin])
+        return self.vertices[a : a + n]
+
+    def boxes(self) -> np.ndarray:
+        """(nskin, 2, 3) world bounding box of each skin."""
+        if self._boxes is None:
+            self._boxes = np.array(
+                [[p.min(axis=0), p.max(axis=0)] for p in (self.skin_points(s) for s in range(self.model.nskin))]
+            ).reshape(-1, 2, 3)
+        return self._boxes
+
+    def ray(self, origin: np.ndarray, direction: np.ndarray, skins: np.ndarray | None = None) -> tuple[float, int]:
+        """(distance along the unit ``direction``, skin id) of the nearest skin triangle hit, or (inf, -1)."""
+        if self.model.nskin == 0:
+            return np.inf, -1
+        o = np.asarray(origin, dtype=np.float64)
+        d = np.asarray(direction, dtype=np.float64)
+        ids = np.arange(self.model.nskin) if skins is None else np.asarray(skins)
+        boxes = self.boxes()[ids]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1.0 / d
+            t0 = (boxes[:, 0] - o) * inv
+            t1 = (boxes[:, 1] - o) * inv
+        near = np.nanmax(np.minimum(t0, t1), axis=1)
+        far = np.nanmin(np.maximum(t0, t1), axis=1)
+        ids = ids[(far >= np.maximum(near, 0.0))]
+        best, best_skin = np.inf, -1
+        for s in ids:
+            t = _hit(self.vertices[self._faces[s]], o, d)
+            if t < best:
+                best, best_skin = t, int(s)
+        return best, best_skin
+
+
+def _skin_faces(model: mujoco.MjModel) -> list[np.ndarray]:
+    faces = np.asarray(model.skin_face).reshape(-1, 3)
+    return [
+        faces[int(model.skin_faceadr[s]) : int(model.skin_faceadr[s] + model.skin_facenum[s])] + model.skin_vertadr[s]
+        for s in range(model.nskin)
+    ]
+
+
+def _hit(tri: np.ndarray, o: np.ndarray, d: np.ndarray, eps: float = 1e-12) -> float:
+    """Nearest positive distance at which the ray o + t d crosses one of the triangles (T, 3, 3), or inf."""
+    v0, e1, e2 = tri[:, 0], tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+    p = np.cross(d, e2)
+    det = np.einsum("ij,ij->i", e1, p)
+    ok = np.abs(det) > eps
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = o - v0
+    u = np.einsum("ij,ij->i", s, p) * inv
+    q = np.cross(s, e1)
+    v = (q @ d) * inv
+    t = np.einsum("ij,ij->i", e2, q) * inv
+    hit = ok & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & (t > 1e-9)
+    return float(t[hit].min()) if hit.any() else np.inf
