@@ -31,3 +31,5 @@ environment:
   layout: street
   props: {car: 8, pole: 6, bin: 3, tree: 4, hydrant: 2}
   street_length_m: 80
+humanoid:
+  body_model: anny        # skinned Anny/MakeHuman bodies; lofted = the cheap baseline

@@ -40,3 +40,5 @@ sensor:
   blur_share: 0.3
   blur_sigma_px: [0.3, 1.2]
   exposure: [0.85, 1.15]
+humanoid:
+  body_model: anny        # skinned Anny/MakeHuman bodies; lofted = the cheap baseline

@@ -27,3 +27,5 @@ actors:
 environment:
   layout: plaza
   props: {}
+humanoid:
+  body_model: anny        # skinned Anny/MakeHuman bodies; lofted = the cheap baseline

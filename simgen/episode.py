@@ -14,8 +14,7 @@ import numpy as np
 
 from pedrec.dataset.imageio import encode_image
 from pedrec.dataset.writer import ShardWriter
-from simgen.humanoid.appearance import Appearance
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies import Body
 from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import add_actor
@@ -35,8 +34,8 @@ VISIBLE_GEOM_GROUPS = (0, 1, 2)  # MuJoCo's default visible groups; the humanoid
 class ActorPlan:
     prefix: str  # element name prefix, e.g. "p0/"
     track_id: int
-    body: BodyParams
-    appearance: Appearance
+    body: Body  # lofted BodyParams or AnnyBody
+    appearance: object  # Appearance (lofted, or the Anny fallback) or a looks Look
     qpos: np.ndarray  # (T, ACTOR_NQ) world-frame trajectory, one row per rendered frame
     actions: list[str]  # (T,) action label per rendered frame
     body_id: int = 0

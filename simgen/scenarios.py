@@ -17,7 +17,8 @@ import numpy as np
 from pedrec.dataset.imageio import read_image_file
 from simgen.episode import ActorPlan, EpisodePlan
 from simgen.humanoid.appearance import sample_appearance
-from simgen.humanoid.body import BodyParams, sample_body
+from simgen.humanoid.bodies import Body
+from simgen.humanoid.body import sample_body
 from simgen.mocap.clip import Clip
 from simgen.mocap.procedural import MOTIONS
 from simgen.render.sensor import fit_background, sample_sensor
@@ -69,9 +70,15 @@ def plan_episode(cfg: ScenarioConfig, seed: int, shard: int, episode: int) -> Ep
 # --- shared pieces ----------------------------------------------------------------------------
 
 
-def _body(cfg: ScenarioConfig, rng: np.random.Generator) -> tuple[BodyParams, int, object, int]:
+def _body(cfg: ScenarioConfig, rng: np.random.Generator) -> tuple[Body, int, object, int]:
+    """An actor's body and appearance, drawn from their seed ranges with the scenario's body model."""
     bseed = int(rng.integers(cfg.actors.body_seeds[0], cfg.actors.body_seeds[1] + 1))
     aseed = int(rng.integers(cfg.actors.appearance_seeds[0], cfg.actors.appearance_seeds[1] + 1))
+    if cfg.humanoid.body_model == "anny":
+        from simgen.humanoid.bodies.anny import sample_anny_body
+        from simgen.humanoid.bodies.looks_adapter import sample_look
+
+        return sample_anny_body(bseed), bseed, sample_look(aseed), aseed
     return sample_body(bseed), bseed, sample_appearance(aseed), aseed
 
 
@@ -125,7 +132,7 @@ def _trajectory(
     cfg: ScenarioConfig,
     rng: np.random.Generator,
     clip: Clip,
-    body: BodyParams,
+    body: Body,
     look_around: bool,
     frames: np.ndarray | None = None,
 ) -> np.ndarray:
@@ -385,7 +392,7 @@ def plan_c01(cfg: ScenarioConfig, rng: np.random.Generator, scene_id: int) -> Ep
 
 
 def _trip_and_fall(
-    cfg: ScenarioConfig, rng: np.random.Generator, clip: Clip, body: BodyParams
+    cfg: ScenarioConfig, rng: np.random.Generator, clip: Clip, body: Body
 ) -> tuple[np.ndarray, list[str]]:
     """Walk (kinematic, retargeted), trip at a random frame, then fall under MuJoCo dynamics."""
     from simgen.scene.physics import simulate_fall

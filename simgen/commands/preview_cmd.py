@@ -35,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
 
     if str(args.clip).endswith(".npz"):
         traj = Trajectory.load(args.clip)
-        body = traj.body_params() if traj.body else body_for(args.body_seed)
+        body = traj.body_params() if traj.body else body_for(args.body_seed, args.body_model)
     else:
         traj = solve_clip(args)
         body = traj.body_params()

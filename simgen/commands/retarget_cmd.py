@@ -15,7 +15,13 @@ def add_clip_arguments(p: argparse.ArgumentParser) -> None:
         "--body-seed",
         type=int,
         default=None,
-        help="sample the humanoid's body with this seed (default: the standard 1.75 m body)",
+        help="sample the humanoid's body with this seed (default: the model's standard adult body)",
+    )
+    p.add_argument(
+        "--body-model",
+        choices=("anny", "lofted"),
+        default="anny",
+        help="body model of the humanoid (default anny; lofted is the cheap baseline)",
     )
     p.add_argument("--asf", default=None, help="ASF skeleton of an .amc clip (default: <subject>.asf beside it)")
     p.add_argument("--every", type=int, default=None, help="solve every k-th clip frame (default: ~30 fps)")
@@ -23,7 +29,12 @@ def add_clip_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of a builtin:NAME procedural motion")
 
 
-def body_for(seed: int | None) -> object:
+def body_for(seed: int | None, model: str = "anny") -> object:
+    """The body of a seed (None: the standard body) for a body model."""
+    if model == "anny":
+        from simgen.humanoid.bodies.anny import AnnyBody, sample_anny_body
+
+        return AnnyBody() if seed is None else sample_anny_body(seed)
     from simgen.humanoid.body import BodyParams, sample_body
 
     return BodyParams() if seed is None else sample_body(seed)
@@ -45,7 +56,7 @@ def solve_clip(args: argparse.Namespace) -> object:
         if args.max_frames < 1:
             raise ValueError(f"--max-frames must be >= 1, got {args.max_frames}")
         frames = frames[: args.max_frames]
-    return retarget_clip(clip, body_for(args.body_seed), rig=args.rig, frames=frames)
+    return retarget_clip(clip, body_for(args.body_seed, args.body_model), rig=args.rig, frames=frames)
 
 
 def write_json_atomic(obj: object, path: str | Path) -> Path:

@@ -79,6 +79,7 @@ class SkinFrame:
         self.vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
         self._faces = per_model(model, "faces", _skin_faces)
         self._boxes: np.ndarray | None = None
+        self._tri: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     def skin_points(self, skin: int) -> np.ndarray:
         a, n = int(self.model.skin_vertadr[skin]), int(self.model.skin_vertnum[skin])
@@ -87,9 +88,11 @@ class SkinFrame:
     def boxes(self) -> np.ndarray:
         """(nskin, 2, 3) world bounding box of each skin."""
         if self._boxes is None:
-            self._boxes = np.array(
-                [[p.min(axis=0), p.max(axis=0)] for p in (self.skin_points(s) for s in range(self.model.nskin))]
-            ).reshape(-1, 2, 3)
+            adr = np.asarray(self.model.skin_vertadr, dtype=np.int64)
+            self._boxes = np.stack(
+                [np.minimum.reduceat(self.vertices, adr, axis=0), np.maximum.reduceat(self.vertices, adr, axis=0)],
+                axis=1,
+            )
         return self._boxes
 
     def ray(self, origin: np.ndarray, direction: np.ndarray, skins: np.ndarray | None = None) -> tuple[float, int]:
@@ -106,13 +109,23 @@ class SkinFrame:
             t1 = (boxes[:, 1] - o) * inv
         near = np.nanmax(np.minimum(t0, t1), axis=1)
         far = np.nanmin(np.maximum(t0, t1), axis=1)
-        ids = ids[(far >= np.maximum(near, 0.0))]
+        entered = far >= np.maximum(near, 0.0)
+        order = np.argsort(near[entered])
         best, best_skin = np.inf, -1
-        for s in ids:
-            t = _hit(self.vertices[self._faces[s]], o, d)
+        for s, enter in zip(ids[entered][order], near[entered][order], strict=True):
+            if enter > best:  # boxes are visited by entry distance: nothing farther can be nearer
+                break
+            t = _hit(self._triangles(int(s)), o, d)
             if t < best:
                 best, best_skin = t, int(s)
         return best, best_skin
+
+    def _triangles(self, skin: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        tri = self._tri.get(skin)
+        if tri is None:
+            t = self.vertices[self._faces[skin]]
+            tri = self._tri[skin] = (t[:, 0], t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+        return tri
 
 
 def _skin_faces(model: mujoco.MjModel) -> list[np.ndarray]:
@@ -123,17 +136,31 @@ def _skin_faces(model: mujoco.MjModel) -> list[np.ndarray]:
     ]
 
 
-def _hit(tri: np.ndarray, o: np.ndarray, d: np.ndarray, eps: float = 1e-12) -> float:
-    """Nearest positive distance at which the ray o + t d crosses one of the triangles (T, 3, 3), or inf."""
-    v0, e1, e2 = tri[:, 0], tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
-    p = np.cross(d, e2)
-    det = np.einsum("ij,ij->i", e1, p)
+def _hit(tri: tuple[np.ndarray, np.ndarray, np.ndarray], o: np.ndarray, d: np.ndarray, eps: float = 1e-12) -> float:
+    """Nearest positive distance at which the ray o + t d crosses one of the triangles (v0, e1, e2 each (T, 3)),
+    or inf (Moller-Trumbore, both faces)."""
+    v0, e1, e2 = tri
+    p = np.stack(
+        [d[1] * e2[:, 2] - d[2] * e2[:, 1], d[2] * e2[:, 0] - d[0] * e2[:, 2], d[0] * e2[:, 1] - d[1] * e2[:, 0]], 1
+    )
+    det = (e1 * p).sum(axis=1)
     ok = np.abs(det) > eps
     inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
     s = o - v0
-    u = np.einsum("ij,ij->i", s, p) * inv
-    q = np.cross(s, e1)
+    u = (s * p).sum(axis=1) * inv
+    cand = ok & (u >= 0.0) & (u <= 1.0)
+    if not cand.any():
+        return np.inf
+    s, e1, e2, inv, u = s[cand], e1[cand], e2[cand], inv[cand], u[cand]
+    q = np.stack(
+        [
+            s[:, 1] * e1[:, 2] - s[:, 2] * e1[:, 1],
+            s[:, 2] * e1[:, 0] - s[:, 0] * e1[:, 2],
+            s[:, 0] * e1[:, 1] - s[:, 1] * e1[:, 0],
+        ],
+        1,
+    )
     v = (q @ d) * inv
-    t = np.einsum("ij,ij->i", e2, q) * inv
-    hit = ok & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & (t > 1e-9)
+    t = (e2 * q).sum(axis=1) * inv
+    hit = (v >= 0.0) & (u + v <= 1.0) & (t > 1e-9)
     return float(t[hit].min()) if hit.any() else np.inf

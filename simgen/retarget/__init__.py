@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from pedrec.skeleton import JOINT_NAMES
-from simgen.humanoid.body import BodyParams, body_to_dict
+from simgen.humanoid.bodies import Body, body_to_dict
 from simgen.mocap.clip import Clip
 from simgen.retarget.ground import ground_offsets
 from simgen.retarget.mapping import RigMap, RigMapError, detect_rig, get_rig, known_rigs, load_rig_map
@@ -68,13 +68,13 @@ def _check_frames(frames: np.ndarray | None, n: int) -> np.ndarray:
 
 def retarget_clip(
     clip: Clip,
-    body: BodyParams,
+    body: Body,
     rig: str | RigMap = "auto",
     frames: np.ndarray | None = None,
     iterations: int = 3,
     first_iterations: int = 25,
 ) -> Trajectory:
-    """Retarget ``clip`` onto a humanoid with ``body``.
+    """Retarget ``clip`` onto a humanoid with ``body`` (lofted ``BodyParams`` or an ``AnnyBody``).
 
     rig: "auto" (detect by joint names), a known rig name (`known_rigs`), a rig map YAML path or a `RigMap`;
     frames: clip frame indices to solve (strictly increasing), default all; iterations: IK steps per frame after

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pedrec.skeleton import JOINT_NAMES
-from simgen.humanoid.body import BodyParams, body_to_dict
+from simgen.humanoid.bodies import Body, body_to_dict
 from simgen.humanoid.frames import pedrec_site_ids
 from simgen.humanoid.joints import ACTOR_NQ
 from simgen.retarget.targets import HumanoidRest, SourceTargets
@@ -33,7 +33,7 @@ RESTART_M = 0.05  # a site farther than this from its target after the warm-star
 _MODEL_CACHE: OrderedDict[str, object] = OrderedDict()
 
 
-def ik_model(body: BodyParams) -> object:
+def ik_model(body: Body) -> object:
     """A compiled MjModel of one humanoid without visual meshes (kinematics, sites and collision geoms only)."""
 
     from simgen.humanoid.mjcf import actor_spec

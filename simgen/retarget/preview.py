@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from pedrec.atomic import atomic_write
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies import Body
 from simgen.retarget.trajectory import Trajectory
 
 #: Camera azimuth relative to the mean facing direction: in front of the person, 50 degrees to their left.
@@ -25,7 +25,7 @@ def _heading_deg(qpos: np.ndarray) -> float:
 
 def render_sheet(
     traj: Trajectory,
-    body: BodyParams,
+    body: Body,
     n_frames: int = 12,
     tile: tuple[int, int] = (240, 320),
     cols: int = 4,
@@ -42,6 +42,8 @@ def render_sheet(
     import mujoco
 
     from simgen.humanoid.appearance import sample_appearance
+    from simgen.humanoid.bodies.looks_adapter import sample_look
+    from simgen.humanoid.body import BodyParams
     from simgen.humanoid.joints import actor_qpos_slice
     from simgen.humanoid.mjcf import add_actor, scene_spec
 
@@ -50,7 +52,8 @@ def render_sheet(
     if camera not in ("track", "fixed"):
         raise ValueError(f"camera must be 'track' or 'fixed', got {camera!r}")
     scene = scene_spec(floor=True)
-    add_actor(scene, body, sample_appearance(appearance_seed), prefix="p0/")
+    look = sample_appearance(appearance_seed) if isinstance(body, BodyParams) else sample_look(appearance_seed)
+    add_actor(scene, body, look, prefix="p0/")
     model = scene.compile()
     data = mujoco.MjData(model)
     sl = actor_qpos_slice(model, "p0/")

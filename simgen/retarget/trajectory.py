@@ -18,7 +18,8 @@ FORMAT = "simgen.trajectory/1"
 class Trajectory:
     """qpos (T, ACTOR_NQ) of one actor in the clip's world (Z up, metres, feet on z = 0); times (T,) seconds;
     fps the nominal rate of the solved frames; rig the rig map name; report the quality dict; frames (T,) the
-    source clip frame indices; landmarks (T, 26, 3) the PedRec sites; body the BodyParams as plain data."""
+    source clip frame indices; landmarks (T, 26, 3) the PedRec sites; body the body as plain data
+    (simgen.humanoid.bodies.body_to_dict)."""
 
     qpos: np.ndarray
     fps: float
@@ -45,14 +46,12 @@ class Trajectory:
         return int(self.qpos.shape[0])
 
     def body_params(self) -> object:
-        """The BodyParams this trajectory was solved for (ValueError if it was not recorded)."""
-        from simgen.humanoid.body import BodyParams
+        """The body (BodyParams or AnnyBody) this trajectory was solved for (ValueError if it was not recorded)."""
+        from simgen.humanoid.bodies import body_from_dict
 
         if not self.body:
             raise ValueError("this trajectory does not record its body parameters")
-        d = dict(self.body)
-        d["joint_limits"] = {k: (float(a), float(b)) for k, (a, b) in d.get("joint_limits", {}).items()}
-        return BodyParams(**d)
+        return body_from_dict(self.body)
 
     def save(self, path: str | Path) -> Path:
         """Write atomically to ``path`` (.npz)."""

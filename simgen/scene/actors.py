@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies import Body
 from simgen.humanoid.joints import HINGE_NAMES
 from simgen.mocap import quaternion as quat
 from simgen.mocap.clip import Clip
@@ -68,7 +68,7 @@ def load_clip(path: str, fps: float) -> Clip:
     return clip.resample(fps) if abs(clip.fps - fps) > 1e-6 else clip
 
 
-def retarget_frames(clip: Clip, body: BodyParams, frames: np.ndarray) -> np.ndarray:
+def retarget_frames(clip: Clip, body: Body, frames: np.ndarray) -> np.ndarray:
     """qpos (T, ACTOR_NQ) of `body` following `clip` at the given clip frame indices (clip world, z up).
 
     Frames may repeat (a clip shorter than the episode holds its last pose): each distinct frame is solved once,

@@ -11,7 +11,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies import Body
 from simgen.humanoid.joints import ACTOR_NQ, ROOT_JOINT_NAME
 from simgen.humanoid.mjcf import actor_spec
 
@@ -29,7 +29,7 @@ def _quat_diff_to_angvel(q0: np.ndarray, q1: np.ndarray, dt: float) -> np.ndarra
     return R.reshape(3, 3) @ local
 
 
-def fall_model(body: BodyParams) -> mujoco.MjModel:
+def fall_model(body: Body) -> mujoco.MjModel:
     """One humanoid (collision geoms, no visuals) on a floor plane, for dynamics."""
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
@@ -44,7 +44,7 @@ def fall_model(body: BodyParams) -> mujoco.MjModel:
 
 
 def simulate_fall(
-    body: BodyParams,
+    body: Body,
     before: np.ndarray,
     dt_before: float,
     frame_dt: float,

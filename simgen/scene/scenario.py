@@ -110,6 +110,13 @@ class SensorConfig:
 
 
 @dataclass
+class HumanoidConfig:
+    # anny: skinned, textured Anny/MakeHuman bodies (simgen.humanoid.bodies.anny); lofted: the cheap baseline of
+    # one rigid lofted mesh per segment (simgen.humanoid.bodies.lofted)
+    body_model: Literal["anny", "lofted"] = "anny"
+
+
+@dataclass
 class LabelConfig:
     min_visible_pixels: int = field(default=60, metadata={"min": 1})
     min_visible_joints: int = field(default=6, metadata={"min": 1, "max": 26})
@@ -131,6 +138,7 @@ class ScenarioConfig:
     environment: EnvironmentConfig = field(default_factory=EnvironmentConfig)
     sensor: SensorConfig = field(default_factory=SensorConfig)
     labels: LabelConfig = field(default_factory=LabelConfig)
+    humanoid: HumanoidConfig = field(default_factory=HumanoidConfig)
 
 
 def scenario_path(name_or_path: str | os.PathLike) -> Path:

@@ -24,7 +24,9 @@ Body = Union[BodyParams, "AnnyBody"]
 
 
 def _is_anny(body: object) -> bool:
-    return type(body).__name__ == "AnnyBody" and type(body).__module__ == "simgen.humanoid.bodies.anny"
+    from simgen.humanoid.bodies.anny import AnnyBody
+
+    return isinstance(body, AnnyBody)
 
 
 def skeleton_of(body: Body) -> Skeleton:

@@ -66,17 +66,22 @@ def accessories(appearance: object | None, mesh: object) -> list:
     return []
 
 
+#: Fallback paint classes beyond REGIONS: scalp hair and the iris.
+_HAIR, _IRIS = "hair", "iris"
+
+
 def region_colours(app: Appearance) -> dict[str, tuple[float, float, float]]:
-    """Fallback colour of every body region for a lofted-style Appearance."""
+    """Fallback colour of every body region (and hair, iris) for a lofted-style Appearance."""
     skin, shirt, trousers = app.skin_rgb, app.shirt.rgb, app.trousers.rgb
-    hair = app.hair_rgb if app.hair_style != "bald" else skin
     arm = shirt if app.sleeves == "long" else skin
     leg = trousers if app.legwear == "long" else skin
     out = {
-        "head": hair,
+        "head": skin,
+        _HAIR: app.hair_rgb if app.hair_style != "bald" else skin,
         "face": skin,
         "neck": skin,
-        "eyes": app.eye_rgb,
+        "eyes": (0.93, 0.92, 0.9),
+        _IRIS: app.eye_rgb if sum(app.eye_rgb) > 0.3 else (0.25, 0.17, 0.1),
         "eye_sockets": tuple(0.25 * c for c in skin),
         "mouth_inside": (0.35, 0.08, 0.08),
         "pelvis": trousers,
@@ -93,22 +98,60 @@ def region_colours(app: Appearance) -> dict[str, tuple[float, float, float]]:
     return out  # type: ignore[return-value]
 
 
-def flat_texture(app: Appearance, mesh: object, size: int = 512) -> np.ndarray:
-    """Paint each triangle of ``mesh`` (a BodyMesh) in UV space with the flat colour of its region."""
+def _classes() -> tuple[str, ...]:
+    return (*mesh_module().REGIONS, _HAIR, _IRIS)
+
+
+@functools.lru_cache(maxsize=64)
+def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
+    """(size, size) uint8 paint class per texel (index into REGIONS + hair, iris; 255 where unused), row 0 =
+    v = 1: each triangle takes the class of its region, the scalp above the ears is hair, the front of the eyes
+    iris. Computed once per body surface."""
     import cv2
 
-    regions = mesh_module().REGIONS
-    colours = region_colours(app)
-    img = np.zeros((size, size, 3), np.uint8)
-    f, fuv = mesh.faces, mesh.face_uv  # type: ignore[attr-defined]
-    face_region = mesh.region[f[:, 0]]  # type: ignore[attr-defined]
-    px = np.stack([mesh.uv[:, 0] * size, (1.0 - mesh.uv[:, 1]) * size], axis=-1)  # type: ignore[attr-defined]
-    tri = np.round(px[fuv] * 4).astype(np.int32)  # 2 bits of sub-pixel precision
-    for r, name in enumerate(regions):
-        sel = tri[face_region == r]
-        if len(sel) == 0:
+    classes = _classes()
+    ri = {name: i for i, name in enumerate(classes)}
+    v, f, lm = mesh.vertices, mesh.faces, mesh.landmarks  # type: ignore[attr-defined]
+    cls = mesh.region[f[:, 0]].astype(np.int64)  # type: ignore[attr-defined]
+    centre = v[f].mean(axis=1)
+    hs = max(float(lm["head_top"][2] - lm["chin"][2]) / 0.23, 0.3)  # head size (1 for an adult)
+    ear = 0.5 * (lm["left_ear"] + lm["right_ear"])
+    head = cls == ri["head"]
+    hair = (centre[:, 2] > ear[2] + 0.025 * hs) | (
+        (centre[:, 0] < ear[0] - 0.02 * hs) & (centre[:, 2] > ear[2] - 0.05 * hs)
+    )
+    cls[head & hair] = ri[_HAIR]
+    # Anny's eyes: a cornea shell over the eyeball whose UVs shrink to a spot, so a texture cannot draw a pupil on
+    # it; the front (the cornea, within 40 degrees of the gaze) takes the iris colour, the rest is white
+    eye_vertex = mesh.region == ri["eyes"]  # type: ignore[attr-defined]
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        ball = eye_vertex & (sign * v[:, 1] > 0)
+        if not ball.any():
             continue
-        rgb = tuple(int(round(255 * c)) for c in colours.get(name, app.skin_rgb))
-        cv2.fillPoly(img, list(sel), rgb, lineType=cv2.LINE_8, shift=2)
-        cv2.polylines(img, list(sel), True, rgb, thickness=2, lineType=cv2.LINE_8, shift=2)  # no seams between
+        c = v[ball].mean(axis=0)
+        gaze = lm[f"{side}_eye"] - c
+        d = centre - c
+        cos = (d @ gaze) / np.maximum(np.linalg.norm(d, axis=1) * np.linalg.norm(gaze), 1e-12)
+        cls[(cls == ri["eyes"]) & (sign * centre[:, 1] > 0) & (cos > np.cos(np.radians(40.0)))] = ri[_IRIS]
+    img = np.full((size, size), 255, np.uint8)
+    px = np.stack([mesh.uv[:, 0] * size, (1.0 - mesh.uv[:, 1]) * size], axis=-1)  # type: ignore[attr-defined]
+    tri = np.round(px[mesh.face_uv] * 4).astype(np.int32)  # type: ignore[attr-defined]  # 2 sub-pixel bits
+    for c in range(len(classes)):
+        sel = list(tri[cls == c])
+        if sel:
+            cv2.polylines(img, sel, True, c, thickness=2, lineType=cv2.LINE_8, shift=2)  # no seams between islands
+    for c in range(len(classes)):
+        sel = list(tri[cls == c])
+        if sel:
+            cv2.fillPoly(img, sel, c, lineType=cv2.LINE_8, shift=2)
     return img
+
+
+def flat_texture(app: Appearance, mesh: object, size: int = 512) -> np.ndarray:
+    """The fallback texture: every paint class of ``mesh`` (``paint_classes``) in its flat colour."""
+    colours = region_colours(app)
+    lut = np.zeros((256, 3), np.uint8)
+    lut[:] = np.round(255 * np.asarray(app.skin_rgb))
+    for i, name in enumerate(_classes()):
+        lut[i] = np.round(255 * np.asarray(colours.get(name, app.skin_rgb)))
+    return lut[paint_classes(mesh, size)]
