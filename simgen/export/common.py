@@ -37,3 +37,4 @@ def image_extension(data: bytes) -> str:
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
     """Write `data` under a temporary name beside `path`, then rename it into place."""
     atomic_write(path, data)
+

@@ -295,7 +295,9 @@ def read_bvh(path: str | Path, unit: str = "auto", up_axis: str = "y") -> Clip:
     return parse_bvh(decode_text(data, str(path)), path, unit=unit, up_axis=up_axis)
 
 
-def bvh_text(clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int | None = None, y_up: bool = True) -> str:
+def bvh_text(
+    clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int | None = None, y_up: bool = True
+) -> str:
     """BVH text for a clip: root with 6 channels, 3 rotation channels per joint in ``order`` (intrinsic), plus
     position channels on joints that have ``joint_translations``. ``y_up`` writes the conventional Y-up axes.
     ``decimals`` defaults to enough digits for 1e-8 m length resolution (and at least 6 for degrees)."""
@@ -316,7 +318,6 @@ def bvh_text(clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int | N
     def num(v: float) -> str:
         txt = f"{v:.{decimals}f}".rstrip("0").rstrip(".")
         return "0" if txt == "-0" else txt
-
     out: list[str] = ["HIERARCHY"]
     columns: list[np.ndarray] = []
     with warnings.catch_warnings():
@@ -359,7 +360,9 @@ def bvh_text(clip: Clip, unit: str = "cm", order: str = "ZXY", decimals: int | N
     return "\n".join(out) + "\n" + motion
 
 
-def write_bvh(clip: Clip, path: str | Path, unit: str = "cm", order: str = "ZXY", decimals: int | None = None) -> Path:
+def write_bvh(
+    clip: Clip, path: str | Path, unit: str = "cm", order: str = "ZXY", decimals: int | None = None
+) -> Path:
     """Write a clip as a Y-up BVH file atomically (temporary name, then os.replace); returns the path."""
     path = Path(path)
     text = bvh_text(clip, unit=unit, order=order, decimals=decimals)

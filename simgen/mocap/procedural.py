@@ -279,19 +279,8 @@ def _walk_like(seed, duration, fps, speed, stride_length, arm_swing, style, head
     phase = st["phase"] + 2 * np.pi * speed * t / stride
     arm = (35.0 if run else 20.0) * arm_swing
     pose = _locomotion(
-        t,
-        root_xy,
-        heading,
-        phase,
-        extent,
-        duty,
-        lift,
-        st,
-        arm,
-        elbow_extra_deg=70 if run else 0,
-        lean_extra_deg=6 if run else 0,
-        heel_off_deg=45 if run else 35,
-        root_cap=0.955 if run else 0.975,
+        t, root_xy, heading, phase, extent, duty, lift, st, arm, elbow_extra_deg=70 if run else 0,
+        lean_extra_deg=6 if run else 0, heel_off_deg=45 if run else 35, root_cap=0.955 if run else 0.975,
     )
     name = "run" if run else "walk"
     meta = {"speed": speed, "stride_length": stride, "heading_deg": heading_deg, "seed": seed}
@@ -397,19 +386,8 @@ def look_around(
     keys = np.deg2rad(
         np.array(
             [
-                [0, 0],
-                [first * y, 0],
-                [first * y, 0],
-                [-first * y, 0],
-                [-first * y, 0],
-                [first * y, 0],
-                [0, 0],
-                [0, dn],
-                [0, dn],
-                [0, 0],
-                [0, up],
-                [0, up],
-                [0, 0],
+                [0, 0], [first * y, 0], [first * y, 0], [-first * y, 0], [-first * y, 0], [first * y, 0], [0, 0],
+                [0, dn], [0, dn], [0, 0], [0, up], [0, up], [0, 0],
             ],
             dtype=float,
         )
@@ -455,11 +433,7 @@ def hitchhike(seed: int = 0, duration: float = 4.0, fps: float = 30.0, side: str
 
 
 def wave(
-    seed: int = 0,
-    duration: float = 4.0,
-    fps: float = 30.0,
-    side: str = "right",
-    wave_hz: float = 2.0,
+    seed: int = 0, duration: float = 4.0, fps: float = 30.0, side: str = "right", wave_hz: float = 2.0,
     style: float = 0.3,
 ) -> Clip:
     """Raise one hand above the head and wave it side to side at ``wave_hz`` Hz (forearm swings +-25 deg)."""
@@ -501,17 +475,8 @@ def trip_and_fall(
     direction = np.array([np.cos(h), np.sin(h)])
     tw = np.minimum(t, trip_time)  # the walk freezes at the trip; the fall blends away from it
     pose = _locomotion(
-        t,
-        speed * tw[:, None] * direction,
-        np.full(t.size, h),
-        st["phase"] + 2 * np.pi * speed * tw / stride,
-        extent,
-        duty,
-        lift,
-        st,
-        20.0,
-        heel_off_deg=35,
-        root_cap=0.975,
+        t, speed * tw[:, None] * direction, np.full(t.size, h), st["phase"] + 2 * np.pi * speed * tw / stride,
+        extent, duty, lift, st, 20.0, heel_off_deg=35, root_cap=0.975,
     )
     final = _Pose(1)
     final.set("Hips", _mul(_rz(h), _ry(np.pi / 2)))  # face down
@@ -591,9 +556,8 @@ def rom(
                 continue
             lo, hi = np.deg2rad(lim)
             ang = np.where(
-                u < 0.25,
-                lo * _smooth(u / 0.25),
-                np.where(u < 0.75, lo + (hi - lo) * _smooth((u - 0.25) / 0.5), hi * (1 - _smooth((u - 0.75) / 0.25))),
+                u < 0.25, lo * _smooth(u / 0.25), np.where(u < 0.75, lo + (hi - lo) * _smooth((u - 0.25) / 0.5),
+                                                           hi * (1 - _smooth((u - 0.75) / 0.25)))
             )
             k = rig.JOINT_INDEX[j]
             pose.rot[sl, k] = quat.multiply(pose.rot[sl, k], quat.from_axis_angle(_AXIS[axis], ang))
