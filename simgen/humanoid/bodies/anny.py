@@ -26,7 +26,9 @@ Frames: the skeleton's, metres, z up, facing +x, the body's left at +y, soles at
 
 from __future__ import annotations
 
+import dataclasses
 import functools
+import json
 import math
 from dataclasses import dataclass, field, fields
 
@@ -346,14 +348,28 @@ def _landmark_vertices(basis: AnnyBasis, v: np.ndarray, b: np.ndarray) -> dict[s
     return out
 
 
+#: Bump when the build changes what a cached body holds.
+BUILD_VERSION = 1
+
+
 @functools.lru_cache(maxsize=64)
 def _build_cached(shape_key: tuple[float, ...]) -> AnnyBuild:
+    from simgen.humanoid import cache
+
     g, a, m, w, h, p, scale = shape_key
-    return _build(AnnyBody(gender=g, age=a, muscle=m, weight=w, stature=h, proportions=p, scale=scale))
+    body = AnnyBody(gender=g, age=a, muscle=m, weight=w, stature=h, proportions=p, scale=scale)
+    key = {
+        "model": "anny",
+        "shape": [float(x) for x in shape_key],
+        "basis": load_basis().version,
+        "build": BUILD_VERSION,
+    }
+    return _assemble(cache.cached("bodies", key, lambda: _build_arrays(body)))
 
 
 def build_anny(body: AnnyBody) -> AnnyBuild:
-    """The built body (cached per process by its shape; the skeleton carries ``body``'s joint limits)."""
+    """The built body: from memory, the disk cache (``simgen.humanoid.cache``) or built from the basis; the
+    skeleton carries ``body``'s joint limits."""
     built = _build_cached(body.shape_key())
     if built.skeleton.joint_limits == body.joint_limits:
         return built
@@ -362,6 +378,94 @@ def build_anny(body: AnnyBody) -> AnnyBuild:
     return dataclasses.replace(
         built, skeleton=dataclasses.replace(built.skeleton, joint_limits=dict(body.joint_limits))
     )
+
+
+def _skeleton_to_json(sk: Skeleton) -> dict:
+    return {
+        "offsets": sk.offsets,
+        "sites": {j: [b, list(p)] for j, (b, p) in sk.sites.items()},
+        "colliders": [dataclasses.asdict(c) for c in sk.colliders],
+        "mass": sk.mass,
+        "height": sk.height,
+        "damping": sk.damping,
+    }
+
+
+def _skeleton_from_json(d: dict) -> Skeleton:
+    colliders = tuple(
+        Collider(
+            c["name"],
+            c["body"],
+            c["kind"],
+            float(c["mass"]),
+            tuple(c["size"]),
+            tuple(c["pos"]),
+            tuple(c["fromto"]) if c["fromto"] is not None else None,
+        )
+        for c in d["colliders"]
+    )
+    return Skeleton(
+        {k: tuple(v) for k, v in d["offsets"].items()},
+        {j: (b, tuple(p)) for j, (b, p) in d["sites"].items()},
+        colliders,
+        dict(DEFAULT_JOINT_LIMITS),
+        float(d["mass"]),
+        float(d["height"]),
+        float(d["damping"]),
+    )
+
+
+def _build_arrays(body: AnnyBody) -> dict[str, np.ndarray]:
+    """What a cached body holds (plain arrays; the skeleton and landmark names as JSON bytes)."""
+    b = _build(body)
+    meta = {"skeleton": _skeleton_to_json(b.skeleton), "landmarks": sorted(b.body_mesh.landmarks), "height": b.height}
+    return {
+        "bind_vertices": b.bind_vertices,
+        "bind_pos": b.bind_pos,
+        "bind_rot": b.bind_rot,
+        "region": b.body_mesh.region,
+        "landmarks": np.array([b.body_mesh.landmarks[k] for k in meta["landmarks"]], dtype=np.float32),
+        "meta": np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8),
+    }
+
+
+def _assemble(a: dict[str, np.ndarray]) -> AnnyBuild:
+    """An AnnyBuild from its cached arrays (the rest pose and the BodyMesh are recomputed: cheap)."""
+    from simgen.humanoid.bodies.looks_adapter import mesh_module
+
+    meta = json.loads(bytes(a["meta"]).decode())
+    topo = _topology()
+    basis = load_basis()
+    skeleton = _skeleton_from_json(meta["skeleton"])
+    build = AnnyBuild(
+        a["bind_vertices"],
+        a["bind_pos"],
+        a["bind_rot"],
+        topo["weights"],
+        topo["weight_body"],
+        a["bind_vertices"],
+        skeleton,
+        None,
+        float(meta["height"]),
+    )
+    rest_v = _rest_vertices(build)
+    mesh = mesh_module().BodyMesh(
+        vertices=rest_v.astype(np.float32),
+        faces=basis.faces,
+        uv=basis.uv,
+        face_uv=basis.face_uv,
+        region=a["region"].astype(np.int16),
+        landmarks={k: a["landmarks"][i] for i, k in enumerate(meta["landmarks"])},
+        height=float(meta["height"]),
+    )
+    return dataclasses.replace(build, rest_vertices=rest_v, body_mesh=mesh)
+
+
+def _rest_vertices(build: AnnyBuild) -> np.ndarray:
+    """The mesh in the skeleton's rest pose (all hinges 0): linear blend skinning from the bind configuration."""
+    R, t = build.rest_transform()
+    local = np.einsum("vkij,vkj->vki", R[build.weight_body], build.bind_vertices[:, None, :]) + t[build.weight_body]
+    return np.einsum("vk,vki->vi", build.weights, local)
 
 
 def _build(body: AnnyBody) -> AnnyBuild:
@@ -434,9 +538,7 @@ def _build(body: AnnyBody) -> AnnyBuild:
     weights, weight_body = topo["weights"], topo["weight_body"]
     skeleton = _skeleton(body, v, bone, pos, rot, offsets, topo, height)
     build = AnnyBuild(v, bind_pos, bind_rot, weights, weight_body, v, skeleton, None, height)
-    R, t = build.rest_transform()
-    local = np.einsum("vkij,vkj->vki", R[weight_body], v[:, None, :]) + t[weight_body]
-    rest_v = np.einsum("vk,vki->vi", weights, local)
+    rest_v = _rest_vertices(build)
     mesh = _body_mesh(basis, topo, rest_v, skeleton, height)
     return AnnyBuild(v, bind_pos, bind_rot, weights, weight_body, rest_v, skeleton, mesh, height)
 
