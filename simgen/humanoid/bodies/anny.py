@@ -143,7 +143,7 @@ class AnnyBody:
     @property
     def height(self) -> float:
         """Standing height (m): soles to the top of the head."""
-        return build_anny(self).height
+        return _height(self.shape_key())
 
     @property
     def mass(self) -> float:
@@ -161,6 +161,13 @@ class AnnyBody:
         if "joint_limits" in d:
             d["joint_limits"] = {k: tuple(v) for k, v in d["joint_limits"].items()}
         return cls(**d)
+
+
+@functools.lru_cache(maxsize=4096)
+def _height(shape_key: tuple[float, ...]) -> float:
+    g, a, m, w, h, p, scale = shape_key
+    z = load_basis().vertex_heights(dict(zip(PHENOTYPES, (g, a, m, w, h, p), strict=True))) * scale
+    return float(z.max() - z.min())
 
 
 def anny_age(years: float) -> float:
@@ -222,7 +229,7 @@ def fit_stature(phenotype: dict[str, float], target_m: float) -> tuple[float, fl
     in the stature phenotype (two anchors), so the height is solved by bisection; the scale makes up the rest
     where the phenotype's range ends (within SCALE_RANGE)."""
     basis = load_basis()
-    z = [basis.rest_shape({**phenotype, "height": h})[0][:, 2] for h in (0.0, 1.0)]
+    z = [basis.vertex_heights({**phenotype, "height": h}) for h in (0.0, 1.0)]
 
     def height(h: float) -> float:
         zz = z[0] + h * (z[1] - z[0])
@@ -349,7 +356,7 @@ def _landmark_vertices(basis: AnnyBasis, v: np.ndarray, b: np.ndarray) -> dict[s
 
 
 #: Bump when the build changes what a cached body holds.
-BUILD_VERSION = 1
+BUILD_VERSION = 4
 
 
 @functools.lru_cache(maxsize=64)
@@ -528,7 +535,8 @@ def _build(body: AnnyBody) -> AnnyBuild:
         offsets[name] = (float(off[0]), float(off[1]), float(off[2]))
     # rest pose: straight legs below the hips, so the soles stand on z = 0 with every hinge at 0
     lengths = [np.linalg.norm(pos[f"left_{b}"] - pos[f"left_{a}"]) for a, b in (("thigh", "shin"), ("shin", "foot"))]
-    ankle_h = float(pos["left_foot"][2] - v[topo["dominant"] == BODY_NAMES.index("left_foot"), 2].min())
+    feet = np.isin(topo["dominant"], [BODY_NAMES.index("left_foot"), BODY_NAMES.index("left_toes")])
+    ankle_h = float(pos["left_foot"][2] - v[feet, 2].min())
     offsets["pelvis"] = (0.0, 0.0, ankle_h + float(sum(lengths)))
     for side in SIDES:  # keep the limbs' lengths exact: children hang along the parent's -z
         for child in ("forearm", "hand", "shin", "foot"):
@@ -566,8 +574,16 @@ def _skeleton(
     sites: dict[str, tuple[str, tuple[float, ...]]] = {
         "hip_center": ("pelvis", (0.0, 0.0, 0.0)),
         "neck": ("neck", (0.0, 0.0, 0.0)),
-        "head_lower": ("head", (0.0, 0.0, 0.0)),
     }
+    # the head joint (Anny's head bone head) lies near the back of the neck, for some bodies just outside it; its
+    # label is the nearest point on the sagittal line through it that is inside the mesh with 5 mm to spare
+    faces = load_basis().faces
+    for dx in (0.0, 0.005, 0.01, 0.015, 0.02, 0.025, 0.03, -0.005, -0.01):
+        p = pos["head"] + np.array([dx, 0.0, 0.0])
+        probe = np.array([p, p - [0.005, 0.0, 0.0], p + [0.005, 0.0, 0.0]])
+        if np.all(winding_number(probe, v, faces) > 0.5):
+            break
+    sites["head_lower"] = ("head", (float(dx), 0.0, 0.0))
     centre = 0.5 * (pos["pelvis"] + pos["neck"])
     sites["spine_center"] = ("chest" if centre[2] >= pos["chest"][2] else "lumbar", ())
     sites["spine_center"] = (sites["spine_center"][0], _in_body(rot, pos, sites["spine_center"][0], centre))
@@ -595,6 +611,19 @@ def _skeleton(
     mass = BODY_DENSITY * _volume(v, load_basis().faces)
     colliders = _colliders(v, pos, rot, offsets, topo, mass)
     return Skeleton(offsets, sites, colliders, dict(body.joint_limits), mass, height)  # type: ignore[arg-type]
+
+
+def winding_number(points: np.ndarray, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Generalised winding number of points against a triangle mesh: ~1 inside (2 inside nested shells), ~0 out."""
+    out = []
+    for p in np.atleast_2d(points):
+        a, b, c = (vertices[faces[:, k]] - p for k in range(3))
+        la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+        det = np.einsum("ij,ij->i", a, np.cross(b, c))
+        den = la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
+        den = den + np.einsum("ij,ij->i", c, a) * lb
+        out.append(np.arctan2(det, den).sum() / (2 * np.pi))
+    return np.abs(np.asarray(out))
 
 
 def _volume(v: np.ndarray, faces: np.ndarray) -> float:
@@ -638,25 +667,19 @@ def _colliders(
             r = 0.8 * float(np.median(radial)) if part != "hand" else 0.35 * float(hi[0] - lo[0])
             sign = 1.0 if part == "neck" else -1.0
             out.append(Collider(name, name, "capsule", m, (r, 0, 0), fromto=(0, 0, sign * z0, 0, 0, sign * z1)))
-        else:  # feet and toes: boxes standing on the sole plane
-            x0, x1 = (
-                (float(local[:, 0].min()), offsets[name.replace("foot", "toes")][0])
-                if part == "foot"
-                else (
-                    0.0,
-                    float(np.percentile(local[:, 0], 98)),
-                )
-            )
+        else:  # feet and toes: boxes standing on the sole plane (both frames only yaw, so z is the world's)
+            if part == "foot":
+                x0, x1 = float(local[:, 0].min()), float(offsets[name.replace("foot", "toes")][0])
+            else:
+                x0, x1 = 0.0, float(np.percentile(local[:, 0], 98))
+            side = name.split("_")[0]
+            feet = np.isin(dominant, [BODY_NAMES.index(f"{side}_foot"), BODY_NAMES.index(f"{side}_toes")])
+            bottom = float(v[feet, 2].min() - pos[name][2])
             hz = 0.5 * min(0.25 * (x1 - x0) + 0.01, 0.03)
             box = (0.5 * (x1 - x0), 0.5 * (hi[1] - lo[1]), hz)
-            out.append(
-                Collider(name, name, "box", m, box, pos=(0.5 * (x0 + x1), 0.5 * (hi[1] + lo[1]), lo2(local) + hz))
-            )
+            centre = (0.5 * (x0 + x1), 0.5 * (hi[1] + lo[1]), bottom + hz)
+            out.append(Collider(name, name, "box", m, box, pos=centre))
     return tuple(out)
-
-
-def lo2(local: np.ndarray) -> float:
-    return float(local[:, 2].min())
 
 
 def _body_mesh(basis: AnnyBasis, topo: dict[str, np.ndarray], rest_v: np.ndarray, skeleton: Skeleton, height: float):

@@ -68,6 +68,20 @@ class AnnyBasis:
             w = np.outer(w, _hat(float(phenotype[name]), anchors)).ravel()
         return w
 
+    def vertex_heights(self, phenotype: dict[str, float]) -> np.ndarray:
+        """(V,) z of the rest vertices only (a third of ``rest_shape``'s work): for heights and stature fits."""
+        check_phenotype(phenotype)
+        c = self.node_weights(phenotype) @ self.coefficients.astype(np.float64)
+        nv = self.num_vertices
+        return self.mean[2 : 3 * nv : 3].astype(np.float64) + c @ self._basis_z()
+
+    def _basis_z(self) -> np.ndarray:
+        cached = getattr(self, "_z", None)
+        if cached is None:
+            cached = np.ascontiguousarray(self.basis[:, 2 : 3 * self.num_vertices : 3])
+            object.__setattr__(self, "_z", cached)
+        return cached
+
     def rest_shape(self, phenotype: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
         """Rest vertices (V, 3) and bone heads (B, 3), float64, Anny's frame, for phenotype values in [0, 1]."""
         check_phenotype(phenotype)
