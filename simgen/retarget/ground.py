@@ -4,6 +4,9 @@ offset(t) = base(t) + lift(t).
 - base(t) removes the source's floor: minus a smooth floor estimate, the low percentile of the lowest body point
   over a window of +-FLOOR_WINDOW_S (a window always holds stance frames of a walk or run; flight phases stay in
   the air), box-blurred over the same radius. It may drift slowly (mocap floors are rarely level in the data).
+  The blur can leave a stretch of stance frames hovering a few millimetres above the floor; a settle term lowers
+  them: the height above the floor eroded by a min-filter of radius SETTLE_WINDOW_S and box-blurred within it,
+  which is smooth and never more than the height it removes (so it makes nothing penetrate).
 - lift(t) >= 0 removes what still penetrates (source glitches): the penetration depth dilated by a max-filter of
   radius r and then box-blurred with radius <= r, which is smooth and never below the depth it must remove (every
   blur window lies inside the dilation window of its centre).
@@ -16,6 +19,7 @@ import numpy as np
 FLOOR_PERCENTILE = 10.0
 FLOOR_WINDOW_S = 0.3
 LIFT_SMOOTH_S = 0.15
+SETTLE_WINDOW_S = 0.25
 
 
 def _radius(times: np.ndarray, seconds: float) -> int:
@@ -45,6 +49,10 @@ def ground_offsets(
     if rf > 0:
         floor = _window(floor, rf, np.mean)
     base = -floor
+    rs = _radius(times, SETTLE_WINDOW_S)
+    if rs > 0:
+        height = np.maximum(0.0, lowest_z + base)
+        base = base - _window(_window(height, rs, np.min), rs, np.mean)
     depth = np.maximum(0.0, -(lowest_z + base))
     if not np.any(depth > 0):
         return base, np.zeros_like(base)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from simgen.humanoid.bodies.anny import AnnyBody, sample_anny_body
 from simgen.humanoid.body import BodyParams, sample_body
 from simgen.humanoid.joints import ACTOR_NQ
 from simgen.retarget import REPORT_KEYS, retarget_clip
@@ -27,7 +28,18 @@ def run_16_36(clip_16_36):
     return retarget_clip(clip_16_36, sample_body(7), frames=_every4_first_3s(clip_16_36))
 
 
-@pytest.mark.parametrize("name", ["walk_02_01", "run_16_36"])
+@pytest.fixture(scope="module")
+def walk_02_01_anny(clip_02_01):
+    """The same walk on an Anny-proportioned skeleton (a short woman, joint centres from her mesh)."""
+    return retarget_clip(clip_02_01, AnnyBody(gender=0.9, age=0.7, stature=0.3), frames=_every4_first_3s(clip_02_01))
+
+
+@pytest.fixture(scope="module")
+def run_16_36_anny(clip_16_36):
+    return retarget_clip(clip_16_36, sample_anny_body(7), frames=_every4_first_3s(clip_16_36))
+
+
+@pytest.mark.parametrize("name", ["walk_02_01", "run_16_36", "walk_02_01_anny", "run_16_36_anny"])
 def test_issue_targets_on_real_clips(name: str, request: pytest.FixtureRequest) -> None:
     traj = request.getfixturevalue(name)
     r = traj.report
@@ -63,8 +75,10 @@ def _lowest_points(traj, body) -> np.ndarray:
     return np.array(out)
 
 
-def test_feet_on_the_ground_without_penetration(walk_02_01) -> None:
-    low = _lowest_points(walk_02_01, BodyParams())
+@pytest.mark.parametrize("name", ["walk_02_01", "walk_02_01_anny"])
+def test_feet_on_the_ground_without_penetration(name: str, request: pytest.FixtureRequest) -> None:
+    walk_02_01 = request.getfixturevalue(name)
+    low = _lowest_points(walk_02_01, walk_02_01.body_params())
     assert low.min() >= -1e-6  # nothing below z = 0
     # a walk has a foot on the floor all the time: within every half second some frame touches it
     t = walk_02_01.times

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from pedrec.config import ConfigError
+from simgen.humanoid.bodies.anny import sample_anny_body
 from simgen.humanoid.body import sample_body
 from simgen.humanoid.frames import body_forward
 from simgen.humanoid.joints import actor_qpos_slice
@@ -66,8 +67,9 @@ def test_place_rotates_and_translates_trajectories():
     np.testing.assert_allclose(body_forward(model, data, "person/"), [0.0, 1.0, 0.0], atol=1e-9)
 
 
-def test_trip_and_fall_comes_to_rest_on_the_ground():
-    body = sample_body(5)
+@pytest.mark.parametrize("sampler", [sample_body, sample_anny_body], ids=["lofted", "anny"])
+def test_trip_and_fall_comes_to_rest_on_the_ground(sampler):
+    body = sampler(5)
     clip = MOTIONS["walk"](seed=2, duration=2.0, fps=30.0)
     walk = retarget_frames(clip, body, np.arange(0, 24, 4))
     fall = simulate_fall(body, walk, 4 / 30, 4 / 30, 24, np.random.default_rng(0))
