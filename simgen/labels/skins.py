@@ -79,7 +79,7 @@ class SkinFrame:
         self.vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
         self._faces = per_model(model, "faces", _skin_faces)
         self._boxes: np.ndarray | None = None
-        self._tri: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._tri: dict[int, tuple[np.ndarray, ...]] = {}
 
     def skin_points(self, skin: int) -> np.ndarray:
         a, n = int(self.model.skin_vertadr[skin]), int(self.model.skin_vertnum[skin])
@@ -120,11 +120,14 @@ class SkinFrame:
                 best, best_skin = t, int(s)
         return best, best_skin
 
-    def _triangles(self, skin: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _triangles(self, skin: int) -> tuple[np.ndarray, ...]:
+        """Corner 0 and the two edge vectors of the skin's triangles, component by component (1-D arrays)."""
         tri = self._tri.get(skin)
         if tri is None:
-            t = self.vertices[self._faces[skin]]
-            tri = self._tri[skin] = (t[:, 0], t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+            f = self._faces[skin]
+            v0, v1, v2 = (self.vertices[f[:, k]] for k in range(3))
+            e1, e2 = v1 - v0, v2 - v0
+            tri = self._tri[skin] = (*v0.T, *e1.T, *e2.T)
         return tri
 
 
@@ -136,31 +139,23 @@ def _skin_faces(model: mujoco.MjModel) -> list[np.ndarray]:
     ]
 
 
-def _hit(tri: tuple[np.ndarray, np.ndarray, np.ndarray], o: np.ndarray, d: np.ndarray, eps: float = 1e-12) -> float:
-    """Nearest positive distance at which the ray o + t d crosses one of the triangles (v0, e1, e2 each (T, 3)),
-    or inf (Moller-Trumbore, both faces)."""
-    v0, e1, e2 = tri
-    p = np.stack(
-        [d[1] * e2[:, 2] - d[2] * e2[:, 1], d[2] * e2[:, 0] - d[0] * e2[:, 2], d[0] * e2[:, 1] - d[1] * e2[:, 0]], 1
-    )
-    det = (e1 * p).sum(axis=1)
-    ok = np.abs(det) > eps
-    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
-    s = o - v0
-    u = (s * p).sum(axis=1) * inv
-    cand = ok & (u >= 0.0) & (u <= 1.0)
-    if not cand.any():
+def _hit(tri: tuple[np.ndarray, ...], o: np.ndarray, d: np.ndarray, eps: float = 1e-12) -> float:
+    """Nearest positive distance at which the ray o + t d crosses one of the triangles (corner 0 and edge vectors,
+    component arrays from ``SkinFrame._triangles``), or inf (Moller-Trumbore, both faces)."""
+    ax, ay, az, bx, by, bz, cx, cy, cz = tri  # a = v0, b = e1, c = e2
+    px, py, pz = d[1] * cz - d[2] * cy, d[2] * cx - d[0] * cz, d[0] * cy - d[1] * cx  # p = d x e2
+    det = bx * px + by * py + bz * pz
+    sx, sy, sz = o[0] - ax, o[1] - ay, o[2] - az
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / det
+        u = (sx * px + sy * py + sz * pz) * inv
+    cand = np.flatnonzero((np.abs(det) > eps) & (u >= 0.0) & (u <= 1.0))
+    if cand.size == 0:
         return np.inf
-    s, e1, e2, inv, u = s[cand], e1[cand], e2[cand], inv[cand], u[cand]
-    q = np.stack(
-        [
-            s[:, 1] * e1[:, 2] - s[:, 2] * e1[:, 1],
-            s[:, 2] * e1[:, 0] - s[:, 0] * e1[:, 2],
-            s[:, 0] * e1[:, 1] - s[:, 1] * e1[:, 0],
-        ],
-        1,
-    )
-    v = (q @ d) * inv
-    t = (e2 * q).sum(axis=1) * inv
+    sx, sy, sz, bx, by, bz = sx[cand], sy[cand], sz[cand], bx[cand], by[cand], bz[cand]
+    qx, qy, qz = sy * bz - sz * by, sz * bx - sx * bz, sx * by - sy * bx  # q = s x e1
+    inv, u = inv[cand], u[cand]
+    v = (d[0] * qx + d[1] * qy + d[2] * qz) * inv
+    t = (cx[cand] * qx + cy[cand] * qy + cz[cand] * qz) * inv
     hit = (v >= 0.0) & (u + v <= 1.0) & (t > 1e-9)
     return float(t[hit].min()) if hit.any() else np.inf

@@ -356,7 +356,7 @@ def _landmark_vertices(basis: AnnyBasis, v: np.ndarray, b: np.ndarray) -> dict[s
 
 
 #: Bump when the build changes what a cached body holds.
-BUILD_VERSION = 4
+BUILD_VERSION = 5
 
 
 @functools.lru_cache(maxsize=64)
@@ -576,13 +576,16 @@ def _skeleton(
         "neck": ("neck", (0.0, 0.0, 0.0)),
     }
     # the head joint (Anny's head bone head) lies near the back of the neck, for some bodies just outside it; its
-    # label is the nearest point on the sagittal line through it that is inside the mesh with 5 mm to spare
+    # label is the nearest point on the sagittal line through it that is inside the mesh with 5 mm to spare (the
+    # winding number of the surface within 20 cm of it)
     faces = load_basis().faces
+    near = faces[np.linalg.norm(v[faces].mean(axis=1) - pos["head"], axis=1) < 0.2 * max(head_size, 0.5)]
     for dx in (0.0, 0.005, 0.01, 0.015, 0.02, 0.025, 0.03, -0.005, -0.01):
-        p = pos["head"] + np.array([dx, 0.0, 0.0])
-        probe = np.array([p, p - [0.005, 0.0, 0.0], p + [0.005, 0.0, 0.0]])
-        if np.all(winding_number(probe, v, faces) > 0.5):
+        probes = pos["head"] + np.array([[dx + e, 0.0, 0.0] for e in (0.0, -0.005, 0.005)])
+        if np.all(winding_number(probes, v, near) > 0.5):
             break
+    else:
+        dx = 0.0
     sites["head_lower"] = ("head", (float(dx), 0.0, 0.0))
     centre = 0.5 * (pos["pelvis"] + pos["neck"])
     sites["spine_center"] = ("chest" if centre[2] >= pos["chest"][2] else "lumbar", ())
@@ -615,15 +618,13 @@ def _skeleton(
 
 def winding_number(points: np.ndarray, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Generalised winding number of points against a triangle mesh: ~1 inside (2 inside nested shells), ~0 out."""
-    out = []
-    for p in np.atleast_2d(points):
-        a, b, c = (vertices[faces[:, k]] - p for k in range(3))
-        la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
-        det = np.einsum("ij,ij->i", a, np.cross(b, c))
-        den = la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
-        den = den + np.einsum("ij,ij->i", c, a) * lb
-        out.append(np.arctan2(det, den).sum() / (2 * np.pi))
-    return np.abs(np.asarray(out))
+    p = np.atleast_2d(points)[:, None, :]
+    a, b, c = (vertices[faces[:, k]][None] - p for k in range(3))
+    la, lb, lc = (np.linalg.norm(x, axis=2) for x in (a, b, c))
+    det = np.einsum("pfi,pfi->pf", a, np.cross(b, c))
+    den = la * lb * lc + np.einsum("pfi,pfi->pf", a, b) * lc + np.einsum("pfi,pfi->pf", b, c) * la
+    den = den + np.einsum("pfi,pfi->pf", c, a) * lb
+    return np.abs(np.arctan2(det, den).sum(axis=1) / (2 * np.pi))
 
 
 def _volume(v: np.ndarray, faces: np.ndarray) -> float:

@@ -28,9 +28,9 @@ class AnnyBasis:
     """The loaded basis: ``shape(phenotype)`` gives rest vertices and bone heads; the rest is topology."""
 
     meta: dict
-    mean: np.ndarray  # (D,) float32, D = 3 * (vertices + bones)
-    coefficients: np.ndarray  # (nodes, rank) float32
-    basis: np.ndarray  # (rank, D) float32
+    mean: np.ndarray  # (D,) float64 (stored as float32), D = 3 * (vertices + bones)
+    coefficients: np.ndarray  # (nodes, rank) float64 (stored as float32)
+    basis: np.ndarray  # (rank, D) float64 (stored quantised)
     grid: tuple[np.ndarray, ...]  # anchors per phenotype, in PHENOTYPES order
     faces: np.ndarray  # (F, 3) int32
     uv: np.ndarray  # (T, 2) float32, v up
@@ -71,9 +71,9 @@ class AnnyBasis:
     def vertex_heights(self, phenotype: dict[str, float]) -> np.ndarray:
         """(V,) z of the rest vertices only (a third of ``rest_shape``'s work): for heights and stature fits."""
         check_phenotype(phenotype)
-        c = self.node_weights(phenotype) @ self.coefficients.astype(np.float64)
+        c = self.node_weights(phenotype) @ self.coefficients
         nv = self.num_vertices
-        return self.mean[2 : 3 * nv : 3].astype(np.float64) + c @ self._basis_z()
+        return self.mean[2 : 3 * nv : 3] + c @ self._basis_z()
 
     def _basis_z(self) -> np.ndarray:
         cached = getattr(self, "_z", None)
@@ -85,8 +85,8 @@ class AnnyBasis:
     def rest_shape(self, phenotype: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
         """Rest vertices (V, 3) and bone heads (B, 3), float64, Anny's frame, for phenotype values in [0, 1]."""
         check_phenotype(phenotype)
-        c = self.node_weights(phenotype) @ self.coefficients.astype(np.float64)
-        x = self.mean.astype(np.float64) + c @ self.basis
+        c = self.node_weights(phenotype) @ self.coefficients
+        x = self.mean + c @ self.basis
         nv = self.num_vertices
         return x[: 3 * nv].reshape(nv, 3), x[3 * nv :].reshape(-1, 3)
 
@@ -132,8 +132,8 @@ def load_basis(path: str | None = None) -> AnnyBasis:
         weights /= weights.sum(axis=1, keepdims=True)
         out = AnnyBasis(
             meta=meta,
-            mean=a["mean"],
-            coefficients=a["coefficients"],
+            mean=a["mean"].astype(np.float64),
+            coefficients=a["coefficients"].astype(np.float64),
             basis=basis.astype(np.float64),
             grid=tuple(np.asarray(meta["grid"][k], dtype=np.float64) for k in PHENOTYPES),
             faces=a["faces"].astype(np.int32),

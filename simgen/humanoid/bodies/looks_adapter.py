@@ -139,11 +139,12 @@ def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
     for c in range(len(classes)):
         sel = list(tri[cls == c])
         if sel:
-            cv2.polylines(img, sel, True, c, thickness=2, lineType=cv2.LINE_8, shift=2)  # no seams between islands
-    for c in range(len(classes)):
-        sel = list(tri[cls == c])
-        if sel:
             cv2.fillPoly(img, sel, c, lineType=cv2.LINE_8, shift=2)
+    for _ in range(2):  # grow the islands by two texels, so texture filtering at their edges finds no gaps
+        for axis, step in ((0, 1), (0, -1), (1, 1), (1, -1)):
+            shifted = np.roll(img, step, axis=axis)
+            gap = (img == 255) & (shifted != 255)
+            img[gap] = shifted[gap]
     return img
 
 
