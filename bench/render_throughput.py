@@ -7,6 +7,9 @@ renderer_fps   the same person-frames per second when only drawing the same scen
                segmentation and depth (everything the labels need), one process
 ratio          pipeline_fps / renderer_fps (target >= 0.85)
 two_process_speedup   time of 2 shards in one process / time of the same 2 shards in 2 processes (target >= 1.7)
+body_model     the scenario's humanoid.body_model (anny by default; --set humanoid.body_model=lofted)
+lofted_pipeline_fps, vs_lofted   with --vs-lofted: the pipeline on the same shards with lofted bodies, measured
+               interleaved with the others, and pipeline_fps / lofted_pipeline_fps
 
 Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 48] [--set k=v ...]
 Prints one JSON object.
@@ -67,22 +70,35 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--episodes", type=int, default=1, help="episodes per shard")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--set", dest="overrides", action="append", default=[])
+    ap.add_argument("--vs-lofted", action="store_true", help="also time the pipeline with lofted bodies")
     args = ap.parse_args(argv)
 
     from pedrec.config import to_dict
     from simgen.pipeline import render_shard
     from simgen.scene.scenario import load_scenario
 
-    cfg = load_scenario(
-        args.scenario,
-        [f"frames_per_episode={args.frames}", f"episodes_per_shard={args.episodes}", "shards=4", *args.overrides],
-    )
+    overrides = [
+        f"frames_per_episode={args.frames}",
+        f"episodes_per_shard={args.episodes}",
+        "shards=4",
+        *args.overrides,
+    ]
+    cfg = load_scenario(args.scenario, overrides)
     with tempfile.TemporaryDirectory() as tmp:
         render_shard(cfg, args.seed, 3, os.path.join(tmp, "warm"))  # imports, caches, GL start-up
+        lofted_cfg = (
+            load_scenario(args.scenario, [*overrides, "humanoid.body_model=lofted"]) if args.vs_lofted else None
+        )
+        if lofted_cfg is not None:
+            render_shard(lofted_cfg, args.seed, 3, os.path.join(tmp, "warm_lofted"))
         # pipeline and bare renderer on the same two shards, interleaved to share the machine's noise
-        pipe_t = bare_t = 0.0
-        records = frames = 0
+        pipe_t = bare_t = lofted_t = 0.0
+        records = frames = lofted_records = 0
         for shard in (0, 1):
+            if lofted_cfg is not None:
+                t0 = time.perf_counter()
+                lofted_records += render_shard(lofted_cfg, args.seed, shard, os.path.join(tmp, "lofted")).records
+                lofted_t += time.perf_counter() - t0
             t0 = time.perf_counter()
             info = render_shard(cfg, args.seed, shard, os.path.join(tmp, "pipe"))
             pipe_t += time.perf_counter() - t0
@@ -112,10 +128,14 @@ def main(argv: list[str] | None = None) -> int:
         "pipeline_frames_per_s": frames / pipe_t,
         "renderer_frames_per_s": frames / bare_t,
         "two_process_speedup": sequential / parallel,
+        "body_model": cfg.humanoid.body_model,
         "cpu_count": os.cpu_count(),
         "machine": platform.processor() or platform.machine(),
         "python": sys.version.split()[0],
     }
+    if lofted_cfg is not None:
+        result["lofted_pipeline_fps"] = lofted_records / lofted_t
+        result["vs_lofted"] = result["pipeline_fps"] / result["lofted_pipeline_fps"]
     print(json.dumps(result, indent=2))
     return 0
 

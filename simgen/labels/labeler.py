@@ -56,6 +56,7 @@ class ActorInfo:
         return np.concatenate([self.geom_ids, self.ngeom + self.skin_ids])
 
     ngeom: int = 0
+    skin_vertex_range: tuple[int, int] = (0, 0)  # first and end skin vertex of the actor's skins
 
 
 def actor_info(
@@ -133,6 +134,11 @@ def actor_info(
         hull_points=np.concatenate(hull_points) if hull_points else np.zeros((0, 3)),
         skin_ids=skin_ids,
         ngeom=int(model.ngeom),
+        skin_vertex_range=(
+            (int(model.skin_vertadr[skin_ids].min()), int((model.skin_vertadr + model.skin_vertnum)[skin_ids].max()))
+            if len(skin_ids)
+            else (0, 0)
+        ),
         **meta,
     )
 
@@ -192,9 +198,15 @@ def full_box(
     world = data.geom_xpos[g] + np.einsum("pij,pj->pi", R, actor.hull_points)
     if len(actor.skin_ids):
         skins = skins if skins is not None else SkinFrame(model, skin_vertices(model, data))
-        world = np.concatenate([world, *(skins.skin_points(int(s)) for s in actor.skin_ids)])
+        a, b = actor.skin_vertex_range
+        if b - a == int(sum(model.skin_vertnum[actor.skin_ids])):  # the actor's skins are consecutive
+            world = np.concatenate([world, skins.vertices[a:b]])
+        else:
+            world = np.concatenate([world, *(skins.skin_points(int(s)) for s in actor.skin_ids)])
     cam = camera.world_to_cam_mm(world)
-    cam = cam[cam[:, 2] > 1.0]
+    front = cam[:, 2] > 1.0
+    if not front.all():
+        cam = cam[front]
     if len(cam) == 0:
         return np.zeros(4, np.float32)
     uv = project(cam, camera.K)

@@ -79,7 +79,7 @@ class SkinFrame:
         self.vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
         self._faces = per_model(model, "faces", _skin_faces)
         self._boxes: np.ndarray | None = None
-        self._tri: dict[int, tuple[np.ndarray, ...]] = {}
+        self._tri: dict[int, tuple[tuple[np.ndarray, ...], np.ndarray]] = {}
 
     def skin_points(self, skin: int) -> np.ndarray:
         a, n = int(self.model.skin_vertadr[skin]), int(self.model.skin_vertnum[skin])
@@ -96,39 +96,61 @@ class SkinFrame:
         return self._boxes
 
     def ray(self, origin: np.ndarray, direction: np.ndarray, skins: np.ndarray | None = None) -> tuple[float, int]:
-        """(distance along the unit ``direction``, skin id) of the nearest skin triangle hit, or (inf, -1)."""
+        """(distance along the unit ``direction``, skin id) of the nearest skin triangle hit, or (inf, -1).
+
+        Skins are visited by the distance at which the ray enters their bounding box, and within a skin only the
+        triangles of the chunks (CHUNK consecutive triangles) whose boxes the ray crosses are intersected."""
         if self.model.nskin == 0:
             return np.inf, -1
         o = np.asarray(origin, dtype=np.float64)
         d = np.asarray(direction, dtype=np.float64)
-        ids = np.arange(self.model.nskin) if skins is None else np.asarray(skins)
-        boxes = self.boxes()[ids]
         with np.errstate(divide="ignore", invalid="ignore"):
             inv = 1.0 / d
-            t0 = (boxes[:, 0] - o) * inv
-            t1 = (boxes[:, 1] - o) * inv
-        near = np.nanmax(np.minimum(t0, t1), axis=1)
-        far = np.nanmin(np.maximum(t0, t1), axis=1)
+        ids = np.arange(self.model.nskin) if skins is None else np.asarray(skins)
+        near, far = _slab(self.boxes()[ids], o, inv)
         entered = far >= np.maximum(near, 0.0)
         order = np.argsort(near[entered])
         best, best_skin = np.inf, -1
         for s, enter in zip(ids[entered][order], near[entered][order], strict=True):
             if enter > best:  # boxes are visited by entry distance: nothing farther can be nearer
                 break
-            t = _hit(self._triangles(int(s)), o, d)
+            tri, chunk_boxes = self._triangles(int(s))
+            c_near, c_far = _slab(chunk_boxes, o, inv)
+            chunks = np.flatnonzero((c_far >= np.maximum(c_near, 0.0)) & (c_near <= best))
+            if chunks.size == 0:
+                continue
+            sel = (chunks[:, None] * CHUNK + np.arange(CHUNK)[None]).ravel()
+            sel = sel[sel < len(tri[0])]
+            t = _hit(tuple(c[sel] for c in tri), o, d)
             if t < best:
                 best, best_skin = t, int(s)
         return best, best_skin
 
-    def _triangles(self, skin: int) -> tuple[np.ndarray, ...]:
-        """Corner 0 and the two edge vectors of the skin's triangles, component by component (1-D arrays)."""
-        tri = self._tri.get(skin)
-        if tri is None:
+    def _triangles(self, skin: int) -> tuple[tuple[np.ndarray, ...], np.ndarray]:
+        """Corner 0 and the two edge vectors of the skin's triangles, component by component (1-D arrays), and
+        the (chunks, 2, 3) boxes of its chunks of CHUNK consecutive triangles."""
+        hit = self._tri.get(skin)
+        if hit is None:
             f = self._faces[skin]
             v0, v1, v2 = (self.vertices[f[:, k]] for k in range(3))
+            lo = np.minimum(np.minimum(v0, v1), v2)
+            hi = np.maximum(np.maximum(v0, v1), v2)
+            starts = np.arange(0, len(f), CHUNK)
+            boxes = np.stack([np.minimum.reduceat(lo, starts, axis=0), np.maximum.reduceat(hi, starts, axis=0)], 1)
             e1, e2 = v1 - v0, v2 - v0
-            tri = self._tri[skin] = (*v0.T, *e1.T, *e2.T)
-        return tri
+            hit = self._tri[skin] = ((*v0.T, *e1.T, *e2.T), boxes)
+        return hit
+
+
+CHUNK = 128
+
+
+def _slab(boxes: np.ndarray, o: np.ndarray, inv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Entry and exit distances of the ray o + t / inv through axis-aligned boxes (N, 2, 3)."""
+    with np.errstate(invalid="ignore"):
+        t0 = (boxes[:, 0] - o) * inv
+        t1 = (boxes[:, 1] - o) * inv
+    return np.nanmax(np.minimum(t0, t1), axis=1), np.nanmin(np.maximum(t0, t1), axis=1)
 
 
 def _skin_faces(model: mujoco.MjModel) -> list[np.ndarray]:

@@ -33,7 +33,7 @@ class CameraPose:
     def world_to_cam_mm(self, points_world_m: np.ndarray) -> np.ndarray:
         """World points (..., 3) in metres -> PedRec camera-frame points in millimetres."""
         p = np.asarray(points_world_m, dtype=np.float64) - self.position
-        return (p @ self.xmat) @ MUJOCO_CAM_TO_PEDREC * M_TO_MM
+        return p @ (self.xmat @ MUJOCO_CAM_TO_PEDREC * M_TO_MM)  # one product: full boxes project ~15k vertices
 
     def direction_to_cam(self, dirs_world: np.ndarray) -> np.ndarray:
         """World direction vectors (..., 3) -> PedRec camera-frame directions."""
