@@ -210,8 +210,9 @@ def full_box(
     if len(cam) == 0:
         return np.zeros(4, np.float32)
     uv = project(cam, camera.K)
-    lo, hi = uv.min(axis=0), uv.max(axis=0)
-    return np.array([lo[0], lo[1], hi[0] - lo[0], hi[1] - lo[1]], np.float32)
+    u, v = uv[:, 0], uv[:, 1]  # column by column: numpy reduces an (N, 2) array along axis 0 ~30x slower
+    x0, y0 = u.min(), v.min()
+    return np.array([x0, y0, u.max() - x0, v.max() - y0], np.float32)
 
 
 @dataclass(frozen=True)
@@ -249,9 +250,13 @@ def label_actor(
     resolve = None
     if rays is not None:
 
-        def resolve(j: int) -> tuple[bool, bool]:
-            return rays.classify(
-                sites[j], joints_cam[j, 2] / 1000.0, bool(actor.surface[j]), actor.track_id, actor.adjacent_geoms[j]
+        def resolve(js: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            return rays.classify_many(
+                sites[js],
+                joints_cam[js, 2] / 1000.0,
+                actor.surface[js],
+                actor.track_id,
+                [actor.adjacent_geoms[j] for j in js],
             )
 
     vis = joint_visibility(
@@ -263,7 +268,7 @@ def label_actor(
         actor.track_id,
         actor.surface,
         actor.adjacency,
-        resolve,
+        resolve_many=resolve,
     )
     if diagnostics is not None:
         diagnostics["edge"] = vis.ambiguous

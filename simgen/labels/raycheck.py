@@ -45,8 +45,8 @@ class RayTester:
         unit = vec / np.linalg.norm(vec)
         hit = mujoco.mj_ray(self.model, self.data, self.camera.position, unit, DRAWN_GROUPS, 1, -1, self._geomid)
         g = int(self._geomid[0])
-        if self.skins is not None:
-            dist, skin = self.skins.ray(self.camera.position, unit)
+        if self.skins is not None:  # only what lies before the joint can hide it
+            dist, skin = self.skins.ray(self.camera.position, unit, max_t=float(np.linalg.norm(vec)))
             if skin >= 0 and (hit < 0 or dist < hit):
                 hit, g = dist, self.model.ngeom + skin
         if hit < 0:
@@ -54,6 +54,49 @@ class RayTester:
         return classify_joint(
             joint_depth_m, surface, int(self.geom_owner[g]), g, hit * float(unit @ self.forward), track_id, adjacent
         )
+
+    def classify_many(
+        self,
+        site_pos: np.ndarray,
+        joint_depth_m: np.ndarray,
+        surface: np.ndarray,
+        track_id: int,
+        adjacent: list[frozenset[int]],
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``classify`` for several joints at once ((R, 3) sites etc.): geoms by mj_ray, skins in one batch."""
+        vec = np.asarray(site_pos, dtype=np.float64).reshape(-1, 3) - self.camera.position
+        dist = np.linalg.norm(vec, axis=1)
+        units = vec / dist[:, None]
+        hits = np.full(len(units), -1.0)
+        parts = np.full(len(units), -1, dtype=np.int64)
+        for i, unit in enumerate(units):
+            hits[i] = mujoco.mj_ray(
+                self.model, self.data, self.camera.position, unit, DRAWN_GROUPS, 1, -1, self._geomid
+            )
+            parts[i] = int(self._geomid[0])
+        if self.skins is not None:
+            sd, ss = self.skins.rays(self.camera.position, units, dist)
+            nearer = (ss >= 0) & ((hits < 0) | (sd < hits))
+            hits[nearer], parts[nearer] = sd[nearer], self.model.ngeom + ss[nearer]
+        occ = np.zeros(len(units), bool)
+        self_occ = np.zeros(len(units), bool)
+        for i in range(len(units)):
+            if hits[i] < 0:
+                occ[i], self_occ[i] = classify_joint(
+                    joint_depth_m[i], bool(surface[i]), BACKGROUND, -1, np.inf, track_id, adjacent[i]
+                )
+            else:
+                g = int(parts[i])
+                occ[i], self_occ[i] = classify_joint(
+                    joint_depth_m[i],
+                    bool(surface[i]),
+                    int(self.geom_owner[g]),
+                    g,
+                    hits[i] * float(units[i] @ self.forward),
+                    track_id,
+                    adjacent[i],
+                )
+        return occ, self_occ
 
 
 def geom_owners(model: mujoco.MjModel, actors: list) -> np.ndarray:

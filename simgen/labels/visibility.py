@@ -96,6 +96,7 @@ def joint_visibility(
     surface: np.ndarray,
     adjacency: np.ndarray,
     resolve: Callable[[int], tuple[bool, bool]] | None = None,
+    resolve_many: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> JointVisibility:
     """Visibility of one actor's joints.
 
@@ -103,6 +104,7 @@ def joint_visibility(
     pixel (SCENERY, BACKGROUND otherwise), geom_map (H,W) geom id per pixel (-1 otherwise), depth_map (H,W) metres;
     adjacency (J, ngeom + 1) bool: geom g is adjacent to joint j (last column: no geom).
     `resolve(j)` -> (occluded, self_occluded) decides joints on edges; without it the nearest pixel decides.
+    `resolve_many(js)` -> (occluded, self_occluded) arrays does the same for all edge joints at once (preferred).
     """
     H, W = depth_map.shape
     J = len(uv)
@@ -127,8 +129,11 @@ def joint_visibility(
     corners_agree = (o[:, :4] == o[:, :1]).all(axis=1) & (s[:, :4] == s[:, :1]).all(axis=1)
     occ[idx], self_occ[idx] = o[:, 4], s[:, 4]
     ambiguous[idx] = ~corners_agree
-    if resolve is not None:
-        for j in idx[~corners_agree]:
+    edge = idx[~corners_agree]
+    if resolve_many is not None and edge.size:
+        occ[edge], self_occ[edge] = resolve_many(edge)
+    elif resolve is not None:
+        for j in edge:
             occ[j], self_occ[j] = resolve(int(j))
     return JointVisibility(in_frame, occ, self_occ, ambiguous)
 

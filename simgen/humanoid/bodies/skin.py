@@ -17,6 +17,10 @@ from simgen.humanoid.bodies.anny import AnnyBuild, _topology
 from simgen.humanoid.bodies.anny_basis import load_basis
 from simgen.humanoid.skeleton import BODY_NAMES, LOOSE_GROUP, VISUAL_GROUP
 
+#: Accessories (by the first word of their name) a person carries rather than wears: their pixels are the person's
+#: own, but they are no joint's surface, so a joint behind a backpack is self-occluded.
+LOOSE_ACCESSORIES = ("backpack", "bag", "handbag", "shoulderbag", "suitcase")
+
 
 @dataclass(frozen=True)
 class PartTopology:
@@ -170,6 +174,6 @@ def add_accessory(spec: object, build: AnnyBuild, acc: object, index: int) -> No
         material = f"mat_{name}"
         spec.add_material(name=material, rgba=[*acc.rgb, 1.0], specular=0.1, shininess=0.2)  # type: ignore[attr-defined]
         texcoord = None
-    loose = acc.name in ("backpack", "bag", "handbag", "shoulder_bag")  # type: ignore[attr-defined]
+    loose = acc.name.split("_")[0] in LOOSE_ACCESSORIES  # type: ignore[attr-defined]
     group = LOOSE_GROUP if loose or not getattr(acc, "occludes", True) else VISUAL_GROUP
     add_skin(spec, f"skin_{name}", build, bind, acc.faces, w, order, material, group, texcoord)  # type: ignore[attr-defined]
