@@ -10,6 +10,11 @@ import mujoco
 import numpy as np
 import pytest
 
+# anny (torch, roma, triton) is imported here, at collection, before any test starts an EGL context: triton's LLVM
+# loaded after Mesa's llvmpipe in one process crashes the interpreter.
+import torch  # noqa: I001
+from anny.skinning.skinning import dense_bone_weights, dense_linear_blend_skinning
+
 from pedrec.skeleton import JOINT_INDEX, JOINT_NAMES
 from simgen.humanoid.bodies import body_from_dict, body_to_dict
 from simgen.humanoid.bodies.anny import (
@@ -98,9 +103,6 @@ def _mesh_vertex_of_skin_vertex(model) -> np.ndarray:
 def test_skinning_equals_annys_own_linear_blend_skinning(bodies, name):
     """Random poses of the skeleton: MuJoCo's skin vertices against Anny's own LBS code (anny.skinning) with Anny's
     104-bone weights, each bone posed with the body it is merged into (merged bones at identity), within 1 mm."""
-    import torch
-    from anny.skinning.skinning import dense_bone_weights, dense_linear_blend_skinning
-
     body = bodies[name]
     build = build_anny(body)
     basis = load_basis()
