@@ -1,10 +1,12 @@
-"""Parametric MuJoCo humanoids: body parameters, joint table, MJCF builder, appearance, body/head frames.
+"""MuJoCo humanoids: skeleton, joint table, body models (lofted, Anny), MJCF builder, appearance, body/head frames.
 
 Importing this package does not import mujoco (the builders import it when called), so a worker can
 still choose its GL backend first (``simgen.render.backend.configure_backend``).
 """
 
 from simgen.humanoid.appearance import Appearance, Garment, sample_appearance
+from simgen.humanoid.bodies import BODY_MODELS, skeleton_of
+from simgen.humanoid.bodies.anny import AnnyBody, sample_anny_body
 from simgen.humanoid.body import BodyParams, dimensions, sample_body
 from simgen.humanoid.frames import body_forward, body_up, head_forward, head_up, pedrec_joints_world
 from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, actor_qpos_slice, hinge_qpos_addresses
@@ -12,6 +14,10 @@ from simgen.humanoid.mjcf import actor_spec, add_actor, build_model, humanoid_xm
 
 __all__ = [
     "ACTOR_NQ",
+    "BODY_MODELS",
+    "AnnyBody",
+    "sample_anny_body",
+    "skeleton_of",
     "HINGE_NAMES",
     "Appearance",
     "BodyParams",
