@@ -11,6 +11,7 @@ from pedrec.skeleton import JOINT_INDEX, NUM_JOINTS
 from simgen.episode import CAMERA_NAME, ActorPlan, EpisodePlan, actor_infos, build_scene, pose_frame
 from simgen.humanoid.appearance import sample_appearance
 from simgen.humanoid.bodies.anny import sample_anny_body
+from simgen.humanoid.bodies.looks_adapter import sample_look
 from simgen.humanoid.body import sample_body
 from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, actor_qpos_slice
@@ -24,6 +25,7 @@ from simgen.scene.world import EnvironmentParams, Prop
 
 W, H = 640, 480
 SAMPLERS = {"lofted": sample_body, "anny": sample_anny_body}
+LOOKS = {"lofted": sample_appearance, "anny": sample_look}  # with simgen.humanoid.looks: hair, hats, bags too
 
 
 @pytest.fixture(params=sorted(SAMPLERS))
@@ -37,7 +39,7 @@ def _plan(env, n_actors, frames, placer, cam_fn, body_model="lofted"):
             f"p{k}/",
             k,
             SAMPLERS[body_model](k + 3),
-            sample_appearance(k),
+            LOOKS[body_model](k),
             np.zeros((frames, ACTOR_NQ)),
             ["stand"] * frames,
             k,
