@@ -356,7 +356,7 @@ def _landmark_vertices(basis: AnnyBasis, v: np.ndarray, b: np.ndarray) -> dict[s
 
 
 #: Bump when the build changes what a cached body holds.
-BUILD_VERSION = 5
+BUILD_VERSION = 6
 
 
 @functools.lru_cache(maxsize=64)
@@ -588,8 +588,8 @@ def _skeleton(
         dx = 0.0
     sites["head_lower"] = ("head", (float(dx), 0.0, 0.0))
     centre = 0.5 * (pos["pelvis"] + pos["neck"])
-    sites["spine_center"] = ("chest" if centre[2] >= pos["chest"][2] else "lumbar", ())
-    sites["spine_center"] = (sites["spine_center"][0], _in_body(rot, pos, sites["spine_center"][0], centre))
+    spine_body = "chest" if centre[2] >= pos["chest"][2] else "lumbar"  # the trunk body it lies in
+    sites["spine_center"] = (spine_body, _in_body(rot, pos, spine_body, centre))
     inner = pos["head"] + np.array([0.0, 0.0, 0.05 * head_size])  # a point well inside the skull
     top = v[topo["head_top"][0]]
     sites["head_upper"] = ("head", _in_body(rot, pos, "head", _toward(top, inner, 0.007 * head_size)))
@@ -657,17 +657,18 @@ def _colliders(
             c = 0.5 * (hi + lo)
             out.append(Collider(name, name, "ellipsoid", m, tuple(0.5 * (hi - lo)), pos=tuple(c)))
         elif part in ("upper_arm", "forearm", "thigh", "shin", "neck", "hand"):
-            length = {"neck": offsets["head"][2]}.get(part)
-            if length is None:
-                child = {"upper_arm": "forearm", "forearm": "hand", "thigh": "shin", "shin": "foot"}.get(part)
-                length = -offsets[name.replace(part, child)][2] if child else 0.8 * float(-lo[2])
-                z0, z1 = (0.15 * length, length) if part == "hand" else (0.0, length)
-            else:
-                z0, z1 = 0.0, length
+            # a capsule along the segment (upwards for the neck, down the -z axis for the limbs)
             radial = np.hypot(local[:, 0], local[:, 1])
-            r = 0.8 * float(np.median(radial)) if part != "hand" else 0.35 * float(hi[0] - lo[0])
-            sign = 1.0 if part == "neck" else -1.0
-            out.append(Collider(name, name, "capsule", m, (r, 0, 0), fromto=(0, 0, sign * z0, 0, 0, sign * z1)))
+            r = 0.8 * float(np.median(radial))
+            if part == "neck":
+                z0, z1 = 0.0, float(offsets["head"][2])
+            elif part == "hand":
+                length = 0.8 * float(-lo[2])
+                z0, z1, r = -0.15 * length, -length, 0.35 * float(hi[0] - lo[0])
+            else:
+                child = {"upper_arm": "forearm", "forearm": "hand", "thigh": "shin", "shin": "foot"}[part]
+                z0, z1 = 0.0, float(offsets[name.replace(part, child)][2])
+            out.append(Collider(name, name, "capsule", m, (r, 0, 0), fromto=(0, 0, z0, 0, 0, z1)))
         else:  # feet and toes: boxes standing on the sole plane (both frames only yaw, so z is the world's)
             if part == "foot":
                 x0, x1 = float(local[:, 0].min()), float(offsets[name.replace("foot", "toes")][0])
