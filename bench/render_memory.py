@@ -1,8 +1,9 @@
 """Memory over a long render: resident set size (RSS) of one process rendering N frames of a scenario.
 
-Renders one shard of `--frames` frames (episodes of `--episode-frames` frames, new bodies every episode) and
-samples the process's RSS every `--every` frames. Flat means the last samples are no higher than the samples after
-the first episodes (bodies, GL contexts and textures are released with their episode).
+Renders `--frames` frames as shards of one episode of `--episode-frames` frames each (new bodies, textures, model
+and GL context every episode; a shard writer holds its shard in memory until it closes, so one long shard would
+grow by its own images) in one process, and samples the process's RSS every `--every` frames. Flat means the last
+samples are no higher than those after the first tenth (what an episode builds is released with it).
 
 Usage: MUJOCO_GL=egl python bench/render_memory.py [--scenario circle] [--frames 2000] [--set k=v ...]
 Prints one JSON object.
@@ -41,10 +42,10 @@ def main(argv: list[str] | None = None) -> int:
     from simgen.pipeline import render_shard
     from simgen.scene.scenario import load_scenario
 
-    episodes = max(1, args.frames // args.episode_frames)
+    shards = max(1, args.frames // args.episode_frames)
     cfg = load_scenario(
         args.scenario,
-        [f"frames_per_episode={args.episode_frames}", f"episodes_per_shard={episodes}", "shards=1", *args.overrides],
+        [f"frames_per_episode={args.episode_frames}", "episodes_per_shard=1", f"shards={shards}", *args.overrides],
     )
     samples: list[tuple[int, float]] = []
     count = [0]
@@ -55,8 +56,10 @@ def main(argv: list[str] | None = None) -> int:
             samples.append((count[0], rss_mb()))
 
     t0 = time.perf_counter()
+    records = 0
     with tempfile.TemporaryDirectory() as tmp:
-        info = render_shard(cfg, args.seed, 0, tmp, on_frame=on_frame)
+        for shard in range(shards):
+            records += render_shard(cfg, args.seed, shard, tmp, on_frame=on_frame).records
     elapsed = time.perf_counter() - t0
     rss = [r for _, r in samples]
     early = rss[len(rss) // 10 : len(rss) // 10 + 3] or rss[:1]
@@ -64,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
         "scenario": cfg.name,
         "body_model": cfg.humanoid.body_model,
         "frames": count[0],
-        "person_frames": info.records,
+        "person_frames": records,
         "seconds": elapsed,
         "rss_mb_samples": [[n, round(r, 1)] for n, r in samples],
         "rss_mb_after_10pct": round(max(early), 1),

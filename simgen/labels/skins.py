@@ -9,6 +9,8 @@ pose (p_b, q_b) and world pose (x_b, R_b), a vertex v moves to sum_b w_b (R_b R(
 
 from __future__ import annotations
 
+import weakref
+
 import mujoco
 import numpy as np
 
@@ -50,20 +52,15 @@ class SkinPoser:
         return out
 
 
-_CACHE: dict[tuple[int, str], tuple[mujoco.MjModel, object]] = {}
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def per_model(model: mujoco.MjModel, kind: str, make):
-    """A value computed once per model object (a few recent models are kept)."""
-    key = (id(model), kind)
-    hit = _CACHE.get(key)
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    value = make(model)
-    _CACHE[key] = (model, value)
-    while len(_CACHE) > 16:
-        _CACHE.pop(next(iter(_CACHE)))
-    return value
+    """A value computed once per model object, dropped with the model (no episode's model is kept alive)."""
+    values = _CACHE.setdefault(model, {})
+    if kind not in values:
+        values[kind] = make(model)
+    return values[kind]
 
 
 def skin_vertices(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:

@@ -359,7 +359,7 @@ def _landmark_vertices(basis: AnnyBasis, v: np.ndarray, b: np.ndarray) -> dict[s
 BUILD_VERSION = 6
 
 
-@functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=16)
 def _build_cached(shape_key: tuple[float, ...]) -> AnnyBuild:
     from simgen.humanoid import cache
 

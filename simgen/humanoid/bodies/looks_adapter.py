@@ -102,7 +102,7 @@ def _classes() -> tuple[str, ...]:
     return (*mesh_module().REGIONS, _HAIR, _IRIS)
 
 
-@functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=8)
 def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
     """(size, size) uint8 paint class per texel (index into REGIONS + hair, iris; 255 where unused), row 0 =
     v = 1: each triangle takes the class of its region, the scalp above the ears is hair, the front of the eyes
