@@ -59,3 +59,5 @@ lighting:                          # per-episode sun and sky (simgen/scene/light
   sun_elevation_deg: [25, 75]
   overcast_share: 0.3
   shadow_softness: [0.0, 1.0]
+humanoid:
+  body_model: anny        # skinned Anny/MakeHuman bodies; lofted = the cheap baseline

@@ -15,13 +15,13 @@ import numpy as np
 
 from pedrec.dataset.imageio import encode_image
 from pedrec.dataset.writer import ShardWriter
-from simgen.humanoid.appearance import Appearance
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies import Body
 from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import add_actor
 from simgen.labels.labeler import ActorInfo, LabelSettings, actor_info, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners
+from simgen.labels.skins import SkinFrame
 from simgen.render.composite import Backdrop, composite_sky
 from simgen.render.effects import CameraEffects, apply_effects
 from simgen.render.flow import FlowField
@@ -38,8 +38,8 @@ VISIBLE_GEOM_GROUPS = (0, 1, 2)  # MuJoCo's default visible groups; the humanoid
 class ActorPlan:
     prefix: str  # element name prefix, e.g. "p0/"
     track_id: int
-    body: BodyParams
-    appearance: Appearance
+    body: Body  # lofted BodyParams or AnnyBody
+    appearance: object  # Appearance (lofted, or the Anny fallback) or a looks Look
     qpos: np.ndarray  # (T, ACTOR_NQ) world-frame trajectory, one row per rendered frame
     actions: list[str]  # (T,) action label per rendered frame
     body_id: int = 0
@@ -139,7 +139,8 @@ def render_episode(
             cam = plan.cameras[t]
             rgb, seg, depth = renderer.render(data, CAMERA_NAME)
             owner, geom_map = owner_maps(model, seg, infos)
-            rays = RayTester(model, data, cam, owners)
+            skins = SkinFrame(model, renderer.skin_vertices()) if model.nskin else None
+            rays = RayTester(model, data, cam, owners, skins)
             people = []
             for a, info in zip(plan.actors, infos, strict=True):
                 rec = label_actor(
@@ -154,6 +155,7 @@ def render_episode(
                     depth,
                     labels,
                     rays,
+                    skins=skins,
                 )
                 if rec is not None:
                     rec["action"] = action_id[a.actions[t]]

@@ -1,7 +1,8 @@
 """Image motion of every pixel of a frame (px/s), for motion blur from the actual motion of the scene.
 
-Bodies: every geom of every actor moves with the central difference of its world position between the episode's
-neighbouring frames, projected through the frame's camera (so limbs that swing blur more than the torso). A camera
+Bodies: every geom and every skin of every actor moves with the central difference of its world position between
+the episode's neighbouring frames, projected through the frame's camera (so limbs that swing blur more than the
+torso); a skin's position is the mean of its bones' bodies weighted by how much of the skin each bone moves. A camera
 that moves smoothly (a car mount) adds the motion of the static world point seen at each pixel (from the depth map)
 between the neighbouring cameras. Computed from the plan's own poses: nothing here changes a label.
 """
@@ -22,19 +23,22 @@ FAR_M = 400.0  # depth of pixels with nothing drawn
 
 class FlowField:
     def __init__(self, positions: np.ndarray, moving: np.ndarray, plan) -> None:
-        self.positions = positions  # (T, ngeom, 3) world geom centres, m
-        self.moving = moving  # (ngeom,) bool: geoms that belong to actors
+        self.positions = positions  # (T, ngeom + nskin, 3) world centres of the geoms, then of the skins, m
+        self.moving = moving  # (ngeom + nskin,) bool: parts that move (the actors')
         self.plan = plan
 
     @classmethod
     def for_plan(cls, model: mujoco.MjModel, data: mujoco.MjData, plan, pose: Callable) -> FlowField:
-        """Pose every frame once and keep the geom positions (the render loop poses each frame again)."""
+        """Pose every frame once and keep the part positions (the render loop poses each frame again)."""
         T = plan.num_frames
-        positions = np.empty((T, model.ngeom, 3))
+        bodies, weights = _skin_bones(model)
+        positions = np.empty((T, model.ngeom + model.nskin, 3))
         for t in range(T):
             pose(model, data, plan, t)
-            positions[t] = data.geom_xpos
-        moving = np.zeros(model.ngeom, bool)
+            positions[t, : model.ngeom] = data.geom_xpos
+            if model.nskin:
+                positions[t, model.ngeom :] = weights @ data.xpos[bodies]
+        moving = np.zeros(model.ngeom + model.nskin, bool)
         moving[np.any(np.abs(positions - positions[:1]) > 1e-9, axis=(0, 2))] = True
         return cls(positions, moving, plan)
 
@@ -47,7 +51,8 @@ class FlowField:
         return t0, t1, float(dt)
 
     def frame(self, t: int, geom_map: np.ndarray, depth: np.ndarray) -> np.ndarray:
-        """(H, W, 2) image velocity in px/s of frame `t` given its geom-id map (-1: no geom) and depth map (m)."""
+        """(H, W, 2) image velocity in px/s of frame `t` given its part map (geom id, or ngeom + skin id; -1: none;
+        :func:`simgen.labels.labeler.owner_maps`) and depth map (m)."""
         t0, t1, dt = self._span(t)
         if dt <= 0:
             return np.zeros(geom_map.shape + (2,), np.float32)
@@ -59,11 +64,26 @@ class FlowField:
         if g.size:
             uv0 = _project(cam, self.positions[t0, g])
             uv1 = _project(cam, self.positions[t1, g])
-            lut = np.zeros((self.positions.shape[1] + 1, 2), np.float32)  # indexed by geom id + 1
+            lut = np.zeros((self.positions.shape[1] + 1, 2), np.float32)  # indexed by part id + 1
             lut[g + 1] = np.nan_to_num((uv1 - uv0) / dt)
             bodies = np.take(lut, geom_map + 1, axis=0)  # (much faster than fancy indexing)
             flow = bodies if flow is None else cv2.add(flow, bodies)
         return flow if flow is not None else np.zeros(geom_map.shape + (2,), np.float32)
+
+
+def _skin_bones(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """(bone body ids (nbone,), (nskin, nbone) weights): each skin's bones weighted by their share of its vertex
+    weights, rows summing to 1."""
+    bodies = np.asarray(model.skin_bonebodyid, dtype=np.int64)
+    weights = np.zeros((model.nskin, len(bodies)))
+    for s in range(model.nskin):
+        a, n = int(model.skin_boneadr[s]), int(model.skin_bonenum[s])
+        for b in range(a, a + n):
+            va, vn = int(model.skin_bonevertadr[b]), int(model.skin_bonevertnum[b])
+            weights[s, b] = float(np.sum(model.skin_bonevertweight[va : va + vn]))
+        total = weights[s].sum()
+        weights[s] = weights[s] / total if total > 0 else 0.0
+    return bodies, weights
 
 
 def _project(cam: CameraPose, world_m: np.ndarray) -> np.ndarray:
