@@ -93,6 +93,12 @@ def actor_infos(model: mujoco.MjModel, plan: EpisodePlan) -> list[ActorInfo]:
     ]
 
 
+def actor_geoms(model: mujoco.MjModel, info: ActorInfo) -> np.ndarray:
+    """Every geom of an actor, drawn or not (its colliders bound the body for lofted and skinned bodies alike)."""
+    root = model.body_rootid[info.root_body]
+    return np.flatnonzero(model.body_rootid[model.geom_bodyid] == root)
+
+
 def pose_frame(model: mujoco.MjModel, data: mujoco.MjData, plan: EpisodePlan, t: int) -> None:
     """Set every actor's qpos and the camera of frame t, then run forward kinematics."""
     for a in plan.actors:
@@ -132,7 +138,7 @@ def render_episode(
     backdrop = None
     if plan.background_mode == "backdrop":
         pose_frame(model, data, plan, 0)
-        backdrop = Backdrop(model, data, [i.geom_ids for i in infos], plan.env.sun_dir, plan.env.shadows)
+        backdrop = Backdrop(model, data, [actor_geoms(model, i) for i in infos], plan.env.sun_dir, plan.env.shadows)
     with FrameRenderer(model, render) as renderer:
         for t in range(plan.num_frames):
             pose_frame(model, data, plan, t)

@@ -126,13 +126,16 @@ class Backdrop:
     label) is the same with and without the photo."""
 
     def __init__(self, model, data, people_geoms: list[np.ndarray], sun_dir, shadows: bool = True) -> None:
+        """`people_geoms`: per person, geoms whose bounding spheres cover the body (its colliders do, for any body
+        model), the casters of the people's shadows."""
         import mujoco
 
         from simgen.scene.world import BACKDROP_GEOMS, FLAT_GEOMS, RAISED_FLAT_GEOMS
 
         n = model.ngeom
-        self.kind = np.full(n + 1, RENDERED, np.uint8)  # indexed by geom id + 1 (0: no geom)
-        self.prop_of = np.full(n + 1, -1, np.int64)
+        # indexed by part id + 1 (0: nothing drawn; 1..ngeom: geoms; then skins, which are people: RENDERED)
+        self.kind = np.full(n + model.nskin + 1, RENDERED, np.uint8)
+        self.prop_of = np.full(n + model.nskin + 1, -1, np.int64)
         bodies: dict[int, list[int]] = {}
         for g in range(n):
             name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
@@ -169,7 +172,7 @@ class Backdrop:
         keep = self.kept_props(cam, owner, depth)
         lut = self.kind.copy()
         lut[(self.prop_of >= 0) & ~np.append(keep, True)[self.prop_of]] = DROPPED
-        kind = np.take(lut, geom_map + 1)  # geom_map: -1 (no geom) or a geom id
+        kind = np.take(lut, geom_map + 1)  # geom_map: the part map of owner_maps (-1, a geom id, ngeom + skin id)
         kind[owner == BACKGROUND] = WALL  # the sky: the photo as it is
         shaded = photo_view
         if self.shadows:
@@ -214,7 +217,8 @@ class Backdrop:
         if dark is None:
             return None
         xs, ys = dark.reshape(-1, 2).T
-        casters = [casters_of(model, data, self.people_geoms)] if self.people_geoms else []
+        people = [g for g in self.people_geoms if len(g)]
+        casters = [casters_of(model, data, people)] if people else []
         if keep.any():
             casters.append(Casters(self.props.xy[keep], self.props.radius[keep], self.props.top[keep]))
         if not casters:

@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from simgen.episode import CAMERA_NAME, actor_infos, build_scene, pose_frame
+from simgen.episode import CAMERA_NAME, actor_geoms, actor_infos, build_scene, pose_frame
 from simgen.labels.labeler import owner_maps
 from simgen.pipeline import render_settings
 from simgen.render.composite import Backdrop
@@ -43,7 +43,7 @@ def _render(plan, cfg):
     data = mujoco.MjData(model)
     infos = actor_infos(model, plan)
     pose_frame(model, data, plan, 0)
-    backdrop = Backdrop(model, data, [i.geom_ids for i in infos], plan.env.sun_dir, plan.env.shadows)
+    backdrop = Backdrop(model, data, [actor_geoms(model, i) for i in infos], plan.env.sun_dir, plan.env.shadows)
     with FrameRenderer(model, render_settings(cfg)) as r:
         rgb, seg, depth = r.render(data, CAMERA_NAME)
     owner, geom_map = owner_maps(model, seg, infos)
@@ -85,10 +85,11 @@ def test_props_behind_the_people_give_way_to_the_photo_and_props_in_front_stay()
     photo = np.zeros_like(rgb)
     photo[..., 1] = 255  # pure green: what shows the photo is exactly this (away from edges and shadows)
     out = backdrop.composite(rgb, photo, owner, geom_map, depth, plan.cameras[0], model, data)
-    bodies = model.geom_bodyid[np.clip(geom_map, 0, None)]
+    geom = np.where(geom_map < model.ngeom, geom_map, -1)  # skins (people) are parts past the geoms
+    bodies = model.geom_bodyid[np.clip(geom, 0, None)]
     names = {b: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in np.unique(bodies)}
-    far_px = (geom_map >= 0) & np.isin(bodies, [b for b, n in names.items() if n == "prop0_car"])
-    near_px = (geom_map >= 0) & np.isin(bodies, [b for b, n in names.items() if n == "prop1_planter"])
+    far_px = (geom >= 0) & np.isin(bodies, [b for b, n in names.items() if n == "prop0_car"])
+    near_px = (geom >= 0) & np.isin(bodies, [b for b, n in names.items() if n == "prop1_planter"])
     assert far_px.sum() > 50 and near_px.sum() > 50, "both props are in view"
     green = np.all(out == (0, 255, 0), axis=-1)
     assert green[far_px].mean() > 0.95, "the car behind the person shows the photo"
