@@ -5,8 +5,9 @@ and GL context every episode; a shard writer holds its shard in memory until it 
 grow by its own images) in one process, and samples the process's RSS every `--every` frames. Flat means the last
 samples are no higher than those after the first tenth (what an episode builds is released with it).
 
-Usage: MUJOCO_GL=egl python bench/render_memory.py [--scenario circle] [--frames 2000] [--set k=v ...]
-Prints one JSON object.
+Usage: MUJOCO_GL=egl python bench/render_memory.py [--scenario circle] [--frames 200] [--set k=v ...]
+Prints one JSON line (with `env`). The default 200 frames take under a minute on 2 cores; the figure in
+docs/benchmarks.md is `--frames 2000 --every 100` (about 7 minutes).
 """
 
 from __future__ import annotations
@@ -32,13 +33,14 @@ def rss_mb() -> float:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenario", default="circle")
-    ap.add_argument("--frames", type=int, default=2000)
+    ap.add_argument("--frames", type=int, default=200)
     ap.add_argument("--episode-frames", type=int, default=40)
-    ap.add_argument("--every", type=int, default=100)
+    ap.add_argument("--every", type=int, default=20)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--set", dest="overrides", action="append", default=[])
     args = ap.parse_args(argv)
 
+    from pedrec.machine import environment_facts
     from simgen.pipeline import render_shard
     from simgen.scene.scenario import load_scenario
 
@@ -74,6 +76,7 @@ def main(argv: list[str] | None = None) -> int:
         "rss_mb_last": round(rss[-1], 1),
         "rss_mb_max": round(max(rss), 1),
         "growth_mb_after_10pct": round(rss[-1] - max(early), 1),
+        "env": environment_facts(device="cpu (MuJoCo, EGL)"),
     }
     print(json.dumps(result))
     return 0

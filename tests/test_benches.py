@@ -26,6 +26,8 @@ SMALLEST: dict[str, tuple[list[str], bool]] = {
                           "--deconv-channels", "8", "--precision", "fp32", "--channels-last", "off"], True),
     "render_throughput": (["--frames", "4"], True),
     "looks_paint": (["--bodies", "1", "--size", "256"], True),
+    "render_memory": (["--frames", "8", "--episode-frames", "4", "--every", "2", "--set", "render.width=96",
+                       "--set", "render.height=72"], True),
 }
 
 
