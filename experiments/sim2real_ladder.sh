@@ -16,12 +16,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=experiments/common.sh
 source experiments/common.sh
-OUT=out/ladder
+OUT=${LADDER_OUT:-out/ladder}
 mkdir -p "$OUT"
 LADDER_CIRCLE_SHARDS=${LADDER_CIRCLE_SHARDS:-64}
 LADDER_ROM_SHARDS=${LADDER_ROM_SHARDS:-96}
 LADDER_VAL_SHARDS=${LADDER_VAL_SHARDS:-10}
 WORKERS=${WORKERS:-2}
+# The training budget of every rung (configs/sim2real_ladder_cpu.yaml: 12 x 4096 samples); smaller for a dry run.
+LADDER_EPOCHS=${LADDER_EPOCHS:-12}
+LADDER_EPOCH_SIZE=${LADDER_EPOCH_SIZE:-4096}
 
 # The old look: no photos, no buildings, the old props, fixed light, and of the camera effects only what the old
 # sensor had (read noise, defocus, exposure; the shard's JPEG quality as before).
@@ -88,7 +91,7 @@ set_recipe() {  # RECIPE=(the training settings of a rung)
   case $1 in
     a|b|c|d) RECIPE=(--set "data.train=$(train_sets "$1" "")") ;;
     e) RECIPE=(--set "data.train=$(train_sets d "")" --set augment.photometric.prob=0.8) ;;
-    f) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, weight: 0.15}")"
+    f) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
          --set augment.photometric.prob=0.8) ;;
   esac
 }
@@ -101,6 +104,7 @@ score() {  # score RUN: the real persons and the street set
     --out "$run/eval_c01" --flip-test --no-progress
 }
 
+RUNS=${RUNS:-runs/ladder}
 RUNGS=("$@")
 [ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f)
 render_val
@@ -108,9 +112,12 @@ for rung in "${RUNGS[@]}"; do
   look=$rung
   case $rung in e|f) look=d ;; esac
   render_look "$look"
-  run=runs/ladder/$rung
+  run=$RUNS/$rung
   set_recipe "$rung"
-  train "$run" --config configs/sim2real_ladder_cpu.yaml --set "out=$run" "${RECIPE[@]}"
+  train "$run" --config configs/sim2real_ladder_cpu.yaml --set "out=$run" "${RECIPE[@]}" \
+    --set "stages.0.unfrozen_epochs=$LADDER_EPOCHS" --set "data.epoch_size=$LADDER_EPOCH_SIZE" \
+    --set "data.val=[{kind: pedrec, name: sim_c01_val, path: ../$OUT/c01_val, max_samples: 256}]"
   score "$run"
 done
-"$BIN/python" experiments/write_ladder.py --runs runs/ladder --data "$OUT" --out docs --script experiments/sim2real_ladder.sh
+"$BIN/python" experiments/write_ladder.py --runs "$RUNS" --data "$OUT" --out "${DOCS:-docs}" \
+  --script experiments/sim2real_ladder.sh --render-seconds "$render_s"
