@@ -42,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from pedrec.machine import environment_facts
     from simgen.pipeline import render_shard
-    from simgen.scene.scenario import load_scenario
+    from simgen.scene.scenario_config import load_scenario
 
     shards = max(1, args.frames // args.episode_frames)
     cfg = load_scenario(

@@ -40,8 +40,8 @@ def bare_render(cfg, seed: int, shard: int) -> int:
 
     from simgen.episode import CAMERA_NAME, build_scene, pose_frame
     from simgen.pipeline import render_settings
+    from simgen.planners import plan_episode
     from simgen.render.renderer import FrameRenderer
-    from simgen.scenarios import plan_episode
 
     plans = [plan_episode(cfg, seed, shard, e) for e in range(cfg.episodes_per_shard)]  # not timed
     t0, c0 = time.perf_counter(), time.process_time()
@@ -100,7 +100,7 @@ def main(argv: list[str] | None = None) -> int:
     from pedrec.config import to_dict
     from pedrec.machine import environment_facts
     from simgen.pipeline import render_shard
-    from simgen.scene.scenario import load_scenario
+    from simgen.scene.scenario_config import load_scenario
 
     overrides = [
         f"frames_per_episode={args.frames}",

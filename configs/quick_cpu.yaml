@@ -1,9 +1,10 @@
-# A small model on a freshly rendered simgen dataset, on 2 CPU cores (8 epochs of 2048 samples). Measured training
+# A small model on a freshly rendered simgen dataset, on 2 CPU cores (5 epochs of 2048 samples). Measured training
 # time per CPU kind (`pedrec train` prints its speed and ETA within its first minute):
-#   Intel with AMX (bf16 chosen, ~40 samples/s): 8 min 0 s (2026-12-12, cores shared, 72 % CPU)
-#   AMD EPYC, AVX2 only (fp32 chosen): 23 min 40 s from a clean clone while other jobs shared the cores (load 3-5,
-#     66 % CPU; the ETA line at its start said 13 min 18 s at 20.2 samples/s, validation not included)
-# Each render below takes ~14 s.
+#   AMD EPYC, AVX2 only (fp32 chosen, ~17 samples/s): 10 min 20 s from a clean clone on an otherwise idle machine
+#     (2026-12-17; the ETA line at its start said 9 min 43 s); body phi MAE on circle_val 54 deg at the end
+#   Intel with AMX (bf16 chosen, ~40 samples/s): 8 epochs took 8 min 0 s (2026-12-12, cores shared), so these 5
+#     take about 5 min there (not remeasured)
+# Both renders below take ~55 s together on the EPYC (Anny bodies, photos and effects on).
 #   simgen render --scenario circle --seed 0      (-> out/circle-seed0, training)
 #   simgen render --scenario circle --seed 1      (-> out/circle-seed1, validation)
 #   pedrec train --config configs/quick_cpu.yaml [--set data.train.0.path=DIR]
@@ -36,4 +37,4 @@ log_every: 20
 stage_defaults: {}
 stages:
   - {name: quick, tasks: [joints_2d, joints_3d, visibility, orientation], cycles: 1, frozen_epochs: 0,
-     unfrozen_epochs: 8, backbone_lr: 0.002, unfrozen_lr: 0.002}
+     unfrozen_epochs: 5, backbone_lr: 0.002, unfrozen_lr: 0.002}

@@ -38,8 +38,8 @@ def first_frame(scenario: str, seed: int, sets: list[str], width: int, height: i
     """(RGB image, photo mode) of the first frame of shard 0's first episode."""
     from pedrec.dataset.imageio import decode_image
     from simgen.pipeline import render_shard
-    from simgen.scenarios import plan_episode
-    from simgen.scene.scenario import load_scenario
+    from simgen.planners import plan_episode
+    from simgen.scene.scenario_config import load_scenario
 
     cfg = load_scenario(scenario, [f"render.width={width}", f"render.height={height}", "shards=1",
                                    "episodes_per_shard=1", "frames_per_episode=2", *sets])

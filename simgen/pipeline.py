@@ -13,7 +13,7 @@ from pathlib import Path
 
 from pedrec.config import from_dict
 from pedrec.dataset.writer import ShardInfo, ShardWriter
-from simgen.scene.scenario import ScenarioConfig
+from simgen.scene.scenario_config import ScenarioConfig
 
 
 def render_settings(cfg: ScenarioConfig):
@@ -40,7 +40,7 @@ def render_shard(
         cfg = from_dict(cfg, ScenarioConfig, source="job config")
     from simgen.episode import render_episode
     from simgen.labels.labeler import LabelSettings
-    from simgen.scenarios import ACTIONS, plan_episode
+    from simgen.planners import ACTIONS, plan_episode
 
     settings = render_settings(cfg)
     labels = LabelSettings(cfg.labels.min_visible_pixels, cfg.labels.min_visible_joints)

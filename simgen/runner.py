@@ -17,7 +17,7 @@ from pathlib import Path
 
 from pedrec.config import to_dict
 from pedrec.dataset.writer import ShardInfo, atomic_write_json, completed_shards, sha256_file, write_manifest
-from simgen.scene.scenario import ScenarioConfig
+from simgen.scene.scenario_config import ScenarioConfig
 
 JOB_FILE = "job.json"
 
@@ -153,7 +153,7 @@ def run_render(
     done = done_shards(out, verify=False)  # verified above or just written
     manifest_path = None
     if all(s in done for s in range(cfg.shards)):
-        from simgen.scenarios import ACTIONS
+        from simgen.planners import ACTIONS
 
         render_info = dict(
             gl.to_manifest(),

@@ -30,7 +30,7 @@ def run(args: argparse.Namespace) -> int:
     import os
 
     from simgen.runner import ShardSlice, run_render
-    from simgen.scene.scenario import load_scenario
+    from simgen.scene.scenario_config import load_scenario
 
     cfg = load_scenario(args.scenario, args.overrides)
     out = Path(args.out) if args.out else Path("out") / f"{cfg.name}-seed{args.seed}"

@@ -45,7 +45,7 @@ def _u(rng: np.random.Generator, r: tuple[float, float]) -> float:
 
 
 def sample_effects(rng: np.random.Generator, cfg, jpeg_quality: tuple[int, int]) -> CameraEffects:
-    """Draw one frame's effects from the `sensor:` section of a scenario (simgen.scene.scenario.SensorConfig)."""
+    """Draw one frame's effects from the `sensor:` section of a scenario (simgen.scene.scenario_config.SensorConfig)."""
     blur = _u(rng, cfg.blur_sigma_px) if rng.random() < cfg.blur_share else 0.0
     down = _u(rng, cfg.downscale) if rng.random() < cfg.downscale_share else 1.0
     recompress = int(rng.integers(cfg.recompress_quality[0], cfg.recompress_quality[1] + 1))

@@ -1,7 +1,7 @@
 """Per-episode light: sun direction, elevation, colour and intensity, sky/ambient light, shadow softness,
 overcast against sunny and time of day, drawn from the `lighting:` ranges of a scenario.
 
-The draws come from the episode's own lighting stream (simgen.scenarios.stream_rng), so light never changes what a
+The draws come from the episode's own lighting stream (simgen.planners.stream_rng), so light never changes what a
 seed produces otherwise; light changes pixels only, never labels.
 """
 
@@ -35,7 +35,7 @@ def _u(rng: np.random.Generator, r: tuple[float, float]) -> float:
 
 
 def sample_lighting(rng: np.random.Generator, cfg) -> Lighting:
-    """Draw one episode's light from a LightingConfig (simgen.scene.scenario)."""
+    """Draw one episode's light from a LightingConfig (simgen.scene.scenario_config)."""
     overcast = bool(rng.random() < cfg.overcast_share)
     elev = np.radians(_u(rng, cfg.sun_elevation_deg))
     azim = np.radians(_u(rng, cfg.sun_azimuth_deg))

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from simgen.scene.scenario import SCENES_DIR
+from simgen.scene.scenario_config import SCENES_DIR
 
 IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png")
 TEXTURE_KINDS = ("road", "sidewalk", "ground", "facade")

@@ -15,7 +15,7 @@ from pedrec.dataset.reader import DatasetReader
 from pedrec.dataset.validate import validate_dataset
 from simgen.cli import main as simgen_main
 from simgen.runner import ShardSlice, run_render
-from simgen.scene.scenario import load_scenario
+from simgen.scene.scenario_config import load_scenario
 from tests.conftest import REPO_ROOT
 
 TINY = [

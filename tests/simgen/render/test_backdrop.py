@@ -11,11 +11,11 @@ import pytest
 from simgen.episode import CAMERA_NAME, actor_geoms, actor_infos, build_scene, pose_frame
 from simgen.labels.labeler import owner_maps
 from simgen.pipeline import render_settings
+from simgen.planners import _photos, plan_episode, stream_rng
 from simgen.render.composite import Backdrop
 from simgen.render.renderer import FrameRenderer
-from simgen.scenarios import _photos, plan_episode, stream_rng
 from simgen.scene.photos import load_photo_set
-from simgen.scene.scenario import SCENES_DIR, load_scenario
+from simgen.scene.scenario_config import SCENES_DIR, load_scenario
 from simgen.scene.world import Prop
 
 PHOTOS = SCENES_DIR / "assets" / "photos"

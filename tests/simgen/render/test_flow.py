@@ -7,10 +7,10 @@ import numpy as np
 
 from simgen.episode import CAMERA_NAME, actor_infos, build_scene, pose_frame
 from simgen.labels.labeler import owner_maps
+from simgen.planners import plan_episode
 from simgen.render.flow import FlowField
 from simgen.render.renderer import FrameRenderer, RenderSettings
-from simgen.scenarios import plan_episode
-from simgen.scene.scenario import load_scenario
+from simgen.scene.scenario_config import load_scenario
 
 
 def test_skinned_people_get_the_image_motion_of_their_bones():

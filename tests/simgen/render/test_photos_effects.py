@@ -14,7 +14,7 @@ from simgen.cli import main as simgen_main
 from simgen.render.effects import CameraEffects, apply_effects, motion_blur
 from simgen.runner import run_render
 from simgen.scene.photos import PhotoSetError, load_photo_set, read_photo, read_sources, resolve_dir
-from simgen.scene.scenario import SCENES_DIR, load_scenario
+from simgen.scene.scenario_config import SCENES_DIR, load_scenario
 
 PHOTOS = SCENES_DIR / "assets" / "photos"
 TINY = [
@@ -155,7 +155,7 @@ def test_motion_blur_follows_the_motion_and_is_off_without_it():
 
 
 def test_effects_draws_are_seeded(tmp_path):
-    from simgen.scenarios import plan_episode
+    from simgen.planners import plan_episode
 
     cfg = load_scenario("circle", TINY)
     a, b = plan_episode(cfg, 5, 0, 0), plan_episode(cfg, 5, 0, 0)

@@ -11,11 +11,11 @@ from simgen.humanoid.frames import body_forward
 from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import COLLISION_GROUP, build_model
 from simgen.mocap.procedural import MOTIONS
+from simgen.planners import ACTIONS, plan_episode
 from simgen.retarget.ik import lowest_point_z
-from simgen.scenarios import ACTIONS, plan_episode
 from simgen.scene.actors import place, retarget_frames
 from simgen.scene.physics import fall_model, simulate_fall
-from simgen.scene.scenario import load_scenario
+from simgen.scene.scenario_config import load_scenario
 from simgen.scene.world import SIDEWALK_HEIGHT, EnvironmentParams, sample_environment, sample_props
 
 

@@ -1,7 +1,7 @@
 """Statistics of a really rendered SIM-Circle dataset: its body-phi histogram is uniform."""
 
 from simgen.runner import run_render
-from simgen.scene.scenario import load_scenario
+from simgen.scene.scenario_config import load_scenario
 from simgen.stats.compute import dataset_stats
 from simgen.stats.labels import from_pedrec
 

@@ -26,7 +26,7 @@ from simgen.scene.actors import add_head_motion, find_clips, load_clip, place, r
 from simgen.scene.camera import CameraPose, look_at
 from simgen.scene.lighting import apply_lighting, sample_lighting
 from simgen.scene.photos import load_photo_set, read_photo
-from simgen.scene.scenario import ScenarioConfig
+from simgen.scene.scenario_config import ScenarioConfig
 from simgen.scene.world import (
     PARKED_CAR_OFFSET,
     EnvironmentParams,
