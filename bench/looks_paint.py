@@ -6,7 +6,7 @@ same_body_s    repainting another look on a body already seen (fields cached)
 accessories_s  accessories(look, mesh) per body
 Each figure is wall time; the *_cpu_s twins are the process's CPU time over the same calls (the one-core cost,
 less sensitive to other jobs on a shared machine).
-Bodies are Anny rest-pose bodies from the dev stand-in (tools/anny_standin.py); building them is not timed.
+Bodies are Anny rest-pose surfaces from the production provider (built from the basis); building them is not timed.
 
 Usage: PYTHONPATH=. python bench/looks_paint.py [--bodies 4] [--size 1024]
 Prints one JSON object.
@@ -34,12 +34,12 @@ def main() -> None:
     import numpy as np
 
     cv2.setNumThreads(1)
+    from simgen.humanoid.bodies.anny import AnnyBody, build_anny
     from simgen.humanoid.looks import accessories, paint_texture, sample_look
-    from tools.anny_standin import anny_body_mesh
 
     rng = np.random.default_rng(0)
-    bodies = [anny_body_mesh(gender=float(rng.uniform()), age=float(rng.uniform(0.3, 1.0)),
-                             weight=float(rng.uniform(0.2, 0.8)), height=float(rng.uniform(0.2, 0.8)))
+    bodies = [build_anny(AnnyBody(gender=float(rng.uniform()), age=float(rng.uniform(0.3, 1.0)),
+                                  weight=float(rng.uniform(0.2, 0.8)), stature=float(rng.uniform(0.2, 0.8)))).body_mesh
               for _ in range(a.bodies + 1)]
     looks = [sample_look(s) for s in range(3 * a.bodies + 3)]
     def timed(fn, *args) -> tuple[float, float]:

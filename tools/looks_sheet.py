@@ -1,11 +1,11 @@
 """Contact sheet of dressed bodies: each seed's body rendered (MuJoCo offscreen) from the front, three-quarter,
 side and back, tiled into one image.
 
-    MUJOCO_GL=egl PYTHONPATH=. python tools/looks_sheet.py --seeds 0-47 --out docs/images/humanoids_anny.jpg
+    MUJOCO_GL=egl PYTHONPATH=. python tools/looks_sheet.py --seeds 0-47 --out docs/images/humanoids.jpg
 
-``render_sheet(seeds, out, body_fn=...)`` is the reusable part: body_fn(seed) -> BodyMesh picks the body (the
-default is the dev stand-in ``tools.anny_standin`` with a phenotype drawn from the seed; after the bodies branch
-lands, pass its production Anny -> BodyMesh converter). The scene is a static textured mesh plus the
+``render_sheet(seeds, out, body_fn=...)`` is the reusable part: body_fn(seed) -> BodyMesh picks the body (default:
+the body a scenario draws for that body seed, dressed in the look of the same appearance seed fitted to its age and
+sex). The scene is a static textured mesh plus the
 accessories as mesh geoms on a grey floor, lit by a key light with shadows and a fill light.
 """
 
@@ -98,29 +98,19 @@ def render_views(model, mesh: BodyMesh, width: int, height: int,
     return out
 
 
-def phenotype(seed: int) -> dict[str, float]:
-    """An Anny phenotype drawn from a seed (children to elderly, all builds) for the dev stand-in."""
-    rng = np.random.default_rng([seed, 7])
-    age = float(rng.choice([rng.uniform(0.1, 0.55), rng.uniform(0.55, 0.8), rng.uniform(0.8, 1.0)],
-                           p=[0.15, 0.65, 0.2]))
-    return dict(gender=float(rng.uniform(0, 1)), age=age, muscle=float(rng.uniform(0.2, 0.8)),
-                weight=float(rng.uniform(0.15, 0.85)), height=float(rng.uniform(0.2, 0.8)),
-                proportions=float(rng.uniform(0.3, 0.7)))
-
-
 def default_body(seed: int) -> BodyMesh:
-    """Dev stand-in body for a seed."""
-    from tools.anny_standin import anny_body_mesh  # noqa: PLC0415
+    """The rest surface of the body a scenario draws for body seed `seed` (simgen.humanoid.bodies.anny)."""
+    from simgen.humanoid.bodies.anny import build_anny, sample_anny_body  # noqa: PLC0415
 
-    return anny_body_mesh(**phenotype(seed))
+    return build_anny(sample_anny_body(seed)).body_mesh
 
 
 def default_look(seed: int, mesh: BodyMesh) -> Look:
-    """The seed's look, fitted to the age and sex of the seed's stand-in phenotype."""
-    from tools.anny_standin import anny_age_years  # noqa: PLC0415
+    """The seed's look, fitted to the age and sex of the seed's body, as the planners draw it."""
+    from simgen.humanoid.bodies.anny import sample_anny_body  # noqa: PLC0415
+    from simgen.humanoid.bodies.looks_adapter import sample_look as fitted_look  # noqa: PLC0415
 
-    ph = phenotype(seed)
-    return sample_look(seed, age_years=anny_age_years(ph["age"]), femininity=ph["gender"])
+    return fitted_look(seed, sample_anny_body(seed))
 
 
 def render_sheet(seeds: Sequence[int], out: Path, body_fn: Callable[[int], BodyMesh] = default_body,
@@ -166,7 +156,7 @@ def _parse_seeds(text: str) -> list[int]:
 def main(argv: Sequence[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", default="0-47", help="seeds, e.g. 0-47 or 3,5,9")
-    ap.add_argument("--out", type=Path, default=Path("docs/images/humanoids_anny.jpg"))
+    ap.add_argument("--out", type=Path, default=Path("docs/images/humanoids.jpg"))
     ap.add_argument("--columns", type=int, default=8)
     a = ap.parse_args(argv)
     print(render_sheet(_parse_seeds(a.seeds), a.out, columns=a.columns))

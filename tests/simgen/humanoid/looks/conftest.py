@@ -1,18 +1,18 @@
-"""Fixtures for looks: two Anny bodies built by the dev stand-in (tools/anny_standin.py, not the production
-converter, which the bodies side owns). Session-scoped: the Anny model builds once (~10 s)."""
+"""Fixtures for looks: two Anny bodies' rest surfaces from the production provider (simgen.humanoid.bodies.anny,
+built from the shipped basis: no Anny model build). Session-scoped."""
 
 from __future__ import annotations
 
 import pytest
 
-from tools.anny_standin import anny_body_mesh
+from simgen.humanoid.bodies.anny import AnnyBody, build_anny
 
 
 @pytest.fixture(scope="session")
 def adult_mesh():
-    return anny_body_mesh(gender=0.5, age=0.667, muscle=0.5, weight=0.5, height=0.5, proportions=0.5)
+    return build_anny(AnnyBody(gender=0.5, age=0.667, muscle=0.5, weight=0.5, stature=0.5, proportions=0.5)).body_mesh
 
 
 @pytest.fixture(scope="session")
 def child_mesh():
-    return anny_body_mesh(gender=0.2, age=0.25, muscle=0.4, weight=0.6, height=0.3, proportions=0.5)
+    return build_anny(AnnyBody(gender=0.2, age=0.25, muscle=0.4, weight=0.6, stature=0.3, proportions=0.5)).body_mesh
