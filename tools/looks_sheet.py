@@ -23,7 +23,7 @@ import numpy as np
 os.environ.setdefault("MUJOCO_GL", "egl")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from simgen.humanoid.looks import BodyMesh, accessories, paint_texture, sample_look  # noqa: E402
+from simgen.humanoid.looks import BodyMesh, accessories, paint_texture  # noqa: E402
 from simgen.humanoid.looks.look import Look  # noqa: E402
 
 VIEWS = (("front", 0.0), ("three-quarter", 40.0), ("side", 90.0), ("back", 180.0))
