@@ -6,7 +6,8 @@ Formats (one JSON file):
   id matches an input file by file name, stem or the stem's integer value (``000000000785.jpg`` is image 785);
   for a video it is the frame index.
 - A COCO dataset file (``images`` + ``annotations``): the labelled boxes, matched by ``file_name``.
-- A persons.json list (``image``, ``bbox``), as in shared/data/real_persons.
+- A persons.json list (``image``, ``bbox``, optional ``id``), as in shared/data/real_persons. A box's ``id`` (also
+  accepted in the other list format) goes with its prediction (`pedrec predict --by-id`).
 
 Every value is checked on load: boxes are 4 finite numbers (x, y, w, h) with w, h > 0, scores finite numbers,
 image names non-empty strings or integer ids; an error names the file, the entry and the field. Torch-free.
@@ -30,9 +31,11 @@ MAX_BOX_PX = 1e6
 class BoxTable:
     """Person boxes per image key (file name, path, stem, integer image id or frame index)."""
 
-    def __init__(self, boxes: dict[str, list[list[float]]], source: str = "") -> None:
+    def __init__(self, boxes: dict[str, list[list[float]]], source: str = "",
+                 ids: dict[str, list[str | None]] | None = None) -> None:
         self.boxes = boxes
         self.source = source
+        self.ids = ids or {}  # per key, parallel to boxes[key]: each box's id (None without one)
 
     def lookup(self, *names: str) -> list[list[float]] | None:
         for name in names:
@@ -53,6 +56,13 @@ class BoxTable:
     def for_file(self, path: Path, root: Path | None = None) -> list[list[float]]:
         """Boxes of an image file; an image the table does not know has no persons."""
         return self.lookup(*self.names_of(path, root)) or []
+
+    def ids_for_file(self, path: Path, root: Path | None = None) -> list[str | None]:
+        """The ids of :meth:`for_file`'s boxes, in order (None where a box has none)."""
+        for name in self.names_of(path, root):
+            if name in self.boxes:
+                return self.ids.get(name, [None] * len(self.boxes[name]))
+        return []
 
     def check_matches(self, files: list[Path], root: Path | None, video: bool = False) -> None:
         """Raise InputError when the table holds no boxes, or names none of the inputs (`files`; for a video its
@@ -102,6 +112,12 @@ def _image_key(value: Any, file: Path, where: str, field: str) -> str:
         return str(value)
     raise InputError(f"{file}: {where}: {field} must be an image name or an integer id (got {describe(value)})",
                      path=file)
+
+
+def _person_id(value: Any, file: Path, where: str) -> str:
+    if (isinstance(value, str) and value.strip()) or (isinstance(value, int) and not isinstance(value, bool)):
+        return str(value)
+    raise InputError(f"{file}: {where}: id must be a non-empty string or an integer (got {describe(value)})", path=file)
 
 
 def _is_person(entry: dict, file: Path, where: str) -> bool:
@@ -162,7 +178,9 @@ def _from_coco(data: dict, path: Path, table: dict[str, list[list[float]]]) -> N
         table.setdefault(names[image_id], []).append(check_box(ann["bbox"], path, where)[:4])
 
 
-def _from_list(data: list, path: Path, table: dict[str, list[list[float]]]) -> None:
+def _from_list(data: list, path: Path, table: dict[str, list[list[float]]],
+               ids: dict[str, list[str | None]]) -> None:
+    seen: set[str] = set()
     for i, entry in enumerate(data):
         where = f"entry {i}"
         if not isinstance(entry, dict):
@@ -177,12 +195,19 @@ def _from_list(data: list, path: Path, table: dict[str, list[list[float]]]) -> N
         if "image_id" in entry:
             key = _image_key(entry["image_id"], path, where, "image_id")
         elif "image" in entry:
-            key = _image_key(entry["image"], path, where, "image")
-            if Path(key).name != key:  # also findable by file name alone
-                table.setdefault(Path(key).name, []).append(box)
+            key = _image_key(entry["image"], path, where, "image")  # also findable by file name alone (below)
         else:
             raise InputError(f"{path}: {where} needs 'image_id' (COCO results) or 'image' (persons.json)", path=path)
-        table.setdefault(key, []).append(box)
+        pid = None
+        if "id" in entry:
+            pid = _person_id(entry["id"], path, where)
+            if pid in seen:
+                raise InputError(f"{path}: {where}: id {pid!r} is given twice", path=path)
+            seen.add(pid)
+        names = [key] + ([Path(key).name] if "image" in entry and Path(key).name != key else [])
+        for name in names:
+            table.setdefault(name, []).append(box)
+            ids.setdefault(name, []).append(pid)
 
 
 def load_boxes(path: str | os.PathLike) -> BoxTable:
@@ -190,14 +215,15 @@ def load_boxes(path: str | os.PathLike) -> BoxTable:
     path = Path(path)
     data = _read_json(path)
     table: dict[str, list[list[float]]] = {}
+    ids: dict[str, list[str | None]] = {}
     if isinstance(data, dict) and "annotations" in data:
         _from_coco(data, path, table)
     elif isinstance(data, list):
-        _from_list(data, path, table)
+        _from_list(data, path, table, ids)
     else:
         raise InputError(f"{path}: expected a list of detections/persons or a COCO file with 'annotations' "
                          f"(got {describe(data)})", path=path)
-    return BoxTable(table, str(path))
+    return BoxTable(table, str(path), ids)
 
 
 __all__ = ["BoxTable", "MAX_BOX_PX", "check_box", "load_boxes"]

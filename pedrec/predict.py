@@ -22,12 +22,12 @@ from typing import Any
 
 import numpy as np
 
-from pedrec.atomic import atomic_dir, atomic_path, atomic_write_json, check_output_dir
+from pedrec.atomic import atomic_dir, atomic_path, atomic_write_json, check_output_dir, check_output_file
 from pedrec.boxes import BoxTable, check_box, load_boxes
 from pedrec.errors import InputError
-from pedrec.eval.decode import Predictions
+from pedrec.eval.decode import Predictions, hip_rays
 from pedrec.eval.inference import Predictor, predict_image_boxes, predictor_frame
-from pedrec.geometry import intrinsics_from_fovy
+from pedrec.geometry import change_phi_frame, intrinsics_from_fovy
 from pedrec.skeleton import JOINT_NAMES
 
 IMAGE_SUFFIXES: tuple[str, ...] = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
@@ -82,15 +82,30 @@ def _detect(detector: Detector, image: np.ndarray, where: str) -> list[list[floa
             for b in items]
 
 
-def person_records(pred: Predictions, boxes: list[list[float]]) -> list[dict[str, Any]]:
+def crop_phi(pred: Predictions, frame: str, K: np.ndarray | None) -> np.ndarray:
+    """(N, 2) [body, head] phi relative to each person's viewing ray (the allocentric frame: what a crop shows),
+    from predictions whose body/head phi are camera-frame (`K`: the image's intrinsics) and the model's own phi
+    in ``model_phi`` (from a model of `frame`)."""
+    if frame == "allocentric" and pred.model_phi is not None:
+        return np.asarray(pred.model_phi, np.float64)
+    phi = np.stack([pred.body[:, 1], pred.head[:, 1]], axis=-1).astype(np.float64)
+    if K is None or not len(pred):
+        return phi
+    rays = hip_rays(pred, K)
+    return np.stack([change_phi_frame(phi[:, k], rays, "camera", "allocentric") for k in (0, 1)], axis=-1)
+
+
+def person_records(pred: Predictions, boxes: list[list[float]], ids: list[str | None] | None = None,
+                   phi_crop: np.ndarray | None = None) -> list[dict[str, Any]]:
     """Per-person JSON entries: box, 2D (x, y, visibility), 3D mm, visibility and body/head angles.
 
     ``phi_confidence`` (0 to 1; NaN if unknown, null once written to JSON) is how sharp the network's phi
-    distribution was.
+    distribution was; ``phi_crop`` (when given) the phi relative to the viewing ray (:func:`crop_phi`); ``id`` the
+    box's id when the boxes file gives one.
     """
     out = []
     for i, box in enumerate(boxes):
-        out.append({
+        rec = {
             "bbox": [float(v) for v in box[:4]],
             "score": float(box[4]) if len(box) > 4 else None,
             "joints_2d": np.concatenate([pred.joints_2d[i], pred.visibility[i, :, None]], axis=1).round(2).tolist(),
@@ -100,7 +115,24 @@ def person_records(pred: Predictions, boxes: list[list[float]]) -> list[dict[str
                      "phi_confidence": round(float(pred.phi_confidence[i, 0]), 4)},
             "head": {"theta": float(pred.head[i, 0]), "phi": float(pred.head[i, 1]),
                      "phi_confidence": round(float(pred.phi_confidence[i, 1]), 4)},
-        })
+        }
+        if phi_crop is not None:
+            rec["body"]["phi_crop"] = float(phi_crop[i, 0])
+            rec["head"]["phi_crop"] = float(phi_crop[i, 1])
+        if ids is not None and ids[i] is not None:
+            rec = {"id": ids[i], **rec}
+        out.append(rec)
+    return out
+
+
+def by_id(records: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
+    """{id: {body_phi, head_phi, body_phi_confidence}} of the records that carry an id: crop-relative phi (the
+    frame of the real persons' labels), degrees."""
+    out = {}
+    for r in records:
+        if "id" in r:
+            out[r["id"]] = {"body_phi": round(r["body"]["phi_crop"], 2), "head_phi": round(r["head"]["phi_crop"], 2),
+                            "body_phi_confidence": r["body"]["phi_confidence"]}
     return out
 
 
@@ -149,8 +181,12 @@ def run_predict(
     draw: bool = True,
     threshold: float = 0.5,
     fovy_deg: float = DEFAULT_FOVY_DEG,
+    by_id_file: str | os.PathLike | None = None,
 ) -> dict[str, Any]:
     """Predict every person of an image, a folder of images or a video; returns the summary (also summary.json).
+
+    With `by_id_file`, also writes ``{id: {body_phi, head_phi, body_phi_confidence}}`` of every box that has an id
+    in the boxes file (crop-relative phi, :func:`by_id`) to that file, once everything else is done.
 
     Writes ``<stem>.json`` (+ ``<stem>.png`` annotated) per image, or ``<stem>.json`` with one entry per frame
     (+ ``<stem>_annotated.mp4``) for a video. persons_per_second counts crop + model time only;
@@ -164,6 +200,11 @@ def run_predict(
         raise ValueError("predict needs person boxes: give a boxes JSON or a detector hook")
     src, out = Path(input_path), Path(out_dir)
     check_output_dir(out)
+    if by_id_file is not None:
+        check_output_file(by_id_file, "predictions-by-id file")
+        if boxes is None or not any(i is not None for v in boxes.ids.values() for i in v):
+            raise InputError(f"{boxes.source if boxes else '--boxes'}: --by-id needs boxes with an 'id' field",
+                             path=boxes.source if boxes else None)
     files = _input_files(src)  # every check before any work
     root = src if src.is_dir() else src.parent
     if boxes is not None:
@@ -172,21 +213,25 @@ def run_predict(
     n_persons, n_images, model_seconds = 0, 0, 0.0
     t_start = time.perf_counter()
 
-    def infer(image: np.ndarray, bxs: list[list[float]]) -> Predictions:
+    def infer(image: np.ndarray, bxs: list[list[float]]) -> tuple[Predictions, np.ndarray | None]:
         nonlocal model_seconds, n_persons
         t0 = time.perf_counter()
         h, w = image.shape[:2]
-        pred = predict_image_boxes(predictor, image, [b[:4] for b in bxs], flip_test, batch_size,
-                                   K=intrinsics_from_fovy(w, h, fovy_deg)) if bxs else Predictions.concatenate([])
+        K = intrinsics_from_fovy(w, h, fovy_deg)
+        if not bxs:
+            return Predictions.concatenate([]), None
+        pred = predict_image_boxes(predictor, image, [b[:4] for b in bxs], flip_test, batch_size, K=K,
+                                   keep_model_phi=True)
         model_seconds += time.perf_counter() - t0
         n_persons += len(bxs)
-        return pred
+        return pred, crop_phi(pred, frame, K)
 
     def annotated(image: np.ndarray, bxs: list[list[float]], pred: Predictions) -> np.ndarray:
         return annotate_image(image, bxs, pred.joints_2d, pred.visibility, pred.joints_3d, pred.body, pred.head,
                               threshold)
 
     outputs = []
+    ided: dict[str, dict[str, float]] = {}
     with atomic_dir(out) as work:  # the outputs appear in `out` only once every input is done
         for path in files:
             rel = path.relative_to(root) if path.is_relative_to(root) else Path(path.name)
@@ -201,9 +246,9 @@ def run_predict(
                             bxs = boxes.lookup(str(index)) or []
                         else:
                             bxs = _detect(detector, image, f"frame {index}")
-                        pred = infer(image, bxs)
+                        pred, phi = infer(image, bxs)
                         n_images += 1
-                        frames.append({"frame": index, "persons": person_records(pred, bxs)})
+                        frames.append({"frame": index, "persons": person_records(pred, bxs, phi_crop=phi)})
                         if draw:
                             if writer is None:
                                 tmp_video = stack.enter_context(atomic_path(video_out, suffix=".tmp.mp4"))
@@ -225,12 +270,15 @@ def run_predict(
 
             image = ImageFile(path)()
             bxs = boxes.for_file(path, root) if boxes is not None else _detect(detector, image, str(path))
-            pred = infer(image, bxs)
+            ids = boxes.ids_for_file(path, root) if boxes is not None else None
+            pred, phi = infer(image, bxs)
             n_images += 1
             h, w = image.shape[:2]
+            records = person_records(pred, bxs, ids, phi_crop=phi)
+            ided.update(by_id(records))
             atomic_write_json(work / f"{stem}.json", {"image": str(path), "width": w, "height": h,
                                                       "joint_names": list(JOINT_NAMES),
-                                                      "persons": person_records(pred, bxs)}, nan_as_null=True)
+                                                      "persons": records}, nan_as_null=True)
             if draw:
                 write_image(str(work / f"{stem}.png"), annotated(image, bxs, pred))
                 outputs.append(str(out / f"{stem}.png"))
@@ -243,8 +291,11 @@ def run_predict(
         "wall_persons_per_second": n_persons / wall if wall > 0 else None,
         "annotated": outputs,
     }
+    if by_id_file is not None:
+        summary["by_id"] = {"file": str(by_id_file), "persons": len(ided)}
+        atomic_write_json(by_id_file, dict(sorted(ided.items())), nan_as_null=True)
     atomic_write_json(out / "summary.json", summary, nan_as_null=True)
     return summary
 
 
-__all__ = ["BoxTable", "load_boxes", "load_detector", "person_records", "run_predict"]
+__all__ = ["BoxTable", "by_id", "crop_phi", "load_boxes", "load_detector", "person_records", "run_predict"]

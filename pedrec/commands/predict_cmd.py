@@ -22,6 +22,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--fovy", type=float, default=None, metavar="DEG",
                    help="the camera's vertical field of view; turns an allocentric checkpoint's phi into the camera "
                         "frame (default 55)")
+    p.add_argument("--by-id", metavar="FILE", default=None,
+                   help="also write {id: {body_phi, head_phi, body_phi_confidence}} of every box with an 'id' in the "
+                        "boxes file (a persons.json), phi relative to the viewing ray (what a crop shows), degrees")
     p.set_defaults(func=run)
 
 
@@ -39,7 +42,8 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--threshold must be in [0, 1], got {args.threshold}")
     s = run_predict(load_args_predictor(args), args.input, args.out, boxes=boxes, detector=detector,
                     flip_test=args.flip_test, batch_size=args.batch_size, draw=not args.no_draw,
-                    threshold=args.threshold, fovy_deg=DEFAULT_FOVY_DEG if args.fovy is None else args.fovy)
+                    threshold=args.threshold, fovy_deg=DEFAULT_FOVY_DEG if args.fovy is None else args.fovy,
+                    by_id_file=args.by_id)
     pps = s["persons_per_second"]
     print(f"{s['persons']} persons in {s['images']} images: {pps or 0:.1f} persons/s (crop + model), "
           f"{s['wall_persons_per_second'] or 0:.1f} persons/s overall; wrote {args.out}")

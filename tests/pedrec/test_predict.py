@@ -185,3 +185,39 @@ def test_allocentric_checkpoint_phi_is_turned_into_the_camera_frame(tiny_checkpo
             assert a[part]["theta"] == c[part]["theta"]
     summary = json.loads((tmp_path / "allo" / "summary.json").read_text())
     assert summary["orientation_frame"] == "allocentric" and summary["fovy_deg"] == 70.0
+
+
+def test_by_id_writes_crop_relative_phi_of_every_box_with_an_id(tiny_checkpoint, make_tiny_checkpoint, tmp_path):
+    from pedrec.cli import main
+    from pedrec.geometry import angular_error, intrinsics_from_fovy, pixel_ray, ray_azimuth
+    from pedrec.skeleton import ROOT_JOINT
+
+    allo = make_tiny_checkpoint("allocentric")  # the same weights read as ray-relative phi
+    img = _image(tmp_path / "a.png")
+    boxes = tmp_path / "persons.json"
+    boxes.write_text(json.dumps([{"id": "p001", "image": "a.png", "bbox": [5, 10, 40, 90]},
+                                 {"id": "p002", "image": "a.png", "bbox": [110, 15, 45, 95]},
+                                 {"image": "a.png", "bbox": [60, 20, 30, 80]}]))
+    for name, ckpt in (("cam", tiny_checkpoint), ("allo", allo)):
+        assert main(["predict", str(img), "--checkpoint", str(ckpt), "--boxes", str(boxes), "--out",
+                     str(tmp_path / name), "--no-draw", "--by-id", str(tmp_path / f"{name}_ids.json")]) == 0
+    cam = json.loads((tmp_path / "cam" / "a.json").read_text())["persons"]
+    assert [p.get("id") for p in cam] == ["p001", "p002", None]
+    ids = {n: json.loads((tmp_path / f"{n}_ids.json").read_text()) for n in ("cam", "allo")}
+    assert set(ids["cam"]) == set(ids["allo"]) == {"p001", "p002"}
+    K = intrinsics_from_fovy(160, 120, 55.0)  # predict's default field of view
+    for rec in cam[:2]:
+        shift = ray_azimuth(pixel_ray(np.asarray(rec["joints_2d"])[ROOT_JOINT, :2], K)) - 90.0
+        # an allocentric model's own phi is crop-relative; a camera-frame model's phi loses the ray's azimuth
+        assert angular_error(ids["allo"][rec["id"]]["body_phi"], rec["body"]["phi"]) < 0.02
+        assert angular_error(ids["cam"][rec["id"]]["body_phi"], rec["body"]["phi"] - shift) < 0.02
+        assert angular_error(ids["cam"][rec["id"]]["head_phi"], rec["head"]["phi_crop"]) < 0.02
+        assert 0.0 <= ids["cam"][rec["id"]]["body_phi_confidence"] <= 1.0
+    summary = json.loads((tmp_path / "cam" / "summary.json").read_text())
+    assert summary["by_id"]["persons"] == 2
+    # a boxes file without ids cannot give predictions by id
+    plain = tmp_path / "plain.json"
+    plain.write_text(json.dumps([{"image": "a.png", "bbox": [5, 10, 40, 90]}]))
+    assert main(["predict", str(img), "--checkpoint", str(tiny_checkpoint), "--boxes", str(plain), "--out",
+                 str(tmp_path / "x"), "--by-id", str(tmp_path / "x.json")]) == 1
+    assert not (tmp_path / "x").exists() and not (tmp_path / "x.json").exists()
