@@ -22,8 +22,8 @@ LADDER_CIRCLE_SHARDS=${LADDER_CIRCLE_SHARDS:-64}
 LADDER_ROM_SHARDS=${LADDER_ROM_SHARDS:-96}
 LADDER_VAL_SHARDS=${LADDER_VAL_SHARDS:-10}
 WORKERS=${WORKERS:-2}
-# The training budget of every rung (configs/sim2real_ladder_cpu.yaml: 12 x 4096 samples); smaller for a dry run.
-LADDER_EPOCHS=${LADDER_EPOCHS:-12}
+# The training budget of every rung (configs/sim2real_ladder_cpu.yaml: 6 x 4096 samples); smaller for a dry run.
+LADDER_EPOCHS=${LADDER_EPOCHS:-6}
 LADDER_EPOCH_SIZE=${LADDER_EPOCH_SIZE:-4096}
 
 # The old look: no photos, no buildings, the old props, fixed light, and of the camera effects only what the old

@@ -104,6 +104,8 @@ def ladder_plot(results: dict[str, dict], guesses: dict[str, dict], path: Path) 
     ax2b.bar(x, [results[r]["real_body_phi_gross90"] for r in rungs], alpha=0.2, color="C3", width=0.5)
     ax2b.set_ylabel("real persons with error > 90 deg (bars)")
     ax2.set_ylabel("body phi MAE deg")
+    ax2.set_ylim(bottom=0)
+    ax2b.set_ylim(bottom=0)
     for ax in (ax1, ax2):
         ax.set_xticks(list(x))
         ax.set_xticklabels(rungs)

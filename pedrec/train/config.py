@@ -36,6 +36,8 @@ class DatasetConfig:
     mebow: coco MEBOW orientation JSON. coco: mebow's COCO keypoints JSON.
     split: tud/h36m split. weight: relative sampling weight in the mix. subsample: keep every n-th sample.
     max_samples: keep at most this many (after subsampling; 0 = all).
+    optional: leave the source out of training (with a message) when one of its files or folders is missing, e.g.
+      COCO or MEBOW in a recipe meant for machines that may not have them.
     """
 
     kind: str = field(default="pedrec", metadata={"choices": KIND_NAMES})
@@ -49,6 +51,12 @@ class DatasetConfig:
     weight: float = field(default=1.0, metadata={"min": 0.0})
     subsample: int = field(default=1, metadata={"min": 1})
     max_samples: int = field(default=0, metadata={"min": 0})
+    optional: bool = False
+
+    def missing(self) -> list[str]:
+        """The configured files and folders of this source that do not exist."""
+        return [f"{k}={getattr(self, k)}" for k in ("path", "images", "cameras", "mebow", "coco")
+                if getattr(self, k) and not Path(getattr(self, k)).exists()]
 
     def validate(self) -> None:
         if not self.path:

@@ -340,7 +340,15 @@ def build_train_data(
 ) -> TrainData:
     if not data.train:
         raise ValueError("data.train: no training dataset configured")
-    sources = [open_source(d) for d in data.train]
+    present = []
+    for d in data.train:
+        if d.optional and (gone := d.missing()):
+            print(f"data.train: optional source {d.label!r} left out (missing: {', '.join(gone)})", flush=True)
+        else:
+            present.append(d)
+    if not present:
+        raise ValueError("data.train: every source is optional and missing")
+    sources = [open_source(d) for d in present]
     sizes = [len(s) for s in sources]
     epoch_size = data.epoch_size or sum(sizes)
     if epoch_size // world < data.batch_size and data.drop_last:
@@ -351,7 +359,7 @@ def build_train_data(
     ds = TrainDataset(sources, output_size, augment, seed, orientation_frame, data.cache_crops)
     loader = make_loader(ds, data.batch_size, data.workers, sampler, data.drop_last, data.prefetch_factor,
                          pin_memory, seed, data.start_method)
-    return TrainData([d.label for d in data.train], sizes, [d.weight for d in data.train], sampler, loader)
+    return TrainData([d.label for d in present], sizes, [d.weight for d in present], sampler, loader)
 
 
 def build_val_loader(

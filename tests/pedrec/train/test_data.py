@@ -180,3 +180,19 @@ def test_photometric_config_errors_name_the_dotted_key(tmp_path):
     cfg.write_text("name: x\naugment:\n  photometric: {prob: 2.0}\n")
     with pytest.raises(ConfigError, match=r"augment\.photometric\.prob"):
         load_train_config(cfg)
+
+
+def test_optional_missing_source_is_left_out_and_a_required_one_fails(tiny_dataset, tmp_path, capsys):
+    gone = DatasetConfig(kind="coco", path=str(tmp_path / "no_coco.json"), name="coco", optional=True)
+    cfg = DataConfig(train=[DatasetConfig(path=str(tiny_dataset), name="a"), gone], epoch_size=8, batch_size=4,
+                     workers=0)
+    d = build_train_data(cfg, (64, 32), AugmentSettings(), seed=2, orientation_frame="camera")
+    assert d.names == ["a"] and len(d.sampler) == 8
+    assert "optional source 'coco' left out (missing: path=" in capsys.readouterr().out
+    only_gone = DataConfig(train=[gone], epoch_size=8, batch_size=4, workers=0)
+    with pytest.raises(ValueError, match="every source is optional and missing"):
+        build_train_data(only_gone, (64, 32), AugmentSettings(), seed=2, orientation_frame="camera")
+    required = DataConfig(train=[DatasetConfig(kind="coco", path=str(tmp_path / "no_coco.json"), name="coco")],
+                          epoch_size=8, batch_size=4, workers=0)
+    with pytest.raises(Exception, match="no_coco.json"):
+        build_train_data(required, (64, 32), AugmentSettings(), seed=2, orientation_frame="camera")
