@@ -69,7 +69,20 @@ def rung_result(run: Path) -> dict | None:
     out["train_samples"] = sum(int(e.get("samples", 0)) for e in epochs)
     out["train_epochs"] = len(epochs)
     out["persons"] = s2r.get("persons", [])
+    out["street_tables"] = street.get("tables", {})
     return out
+
+
+def weak_cases(tables: dict) -> list[str]:
+    """Markdown rows of the street set's body/head phi and MPJPE per action and per distance band."""
+    rows = []
+    for key in ("action", "distance"):
+        for r in tables.get(key, []):
+            if r.get("n"):
+                rows.append(f"| {key} | {r[key]} | {r['n']} | {_pct(r.get('body_phi_acc22_5'))} | "
+                            f"{_pct(r.get('body_phi_acc45'))} | {_num(r.get('body_phi_mae'))} | "
+                            f"{_pct(r.get('head_phi_acc22_5'))} | {_num(r.get('mpjpe_mm'))} |")
+    return rows
 
 
 def ladder_plot(results: dict[str, dict], guesses: dict[str, dict], path: Path) -> None:
@@ -145,7 +158,7 @@ def main(argv: list[str] | None = None) -> int:
         **{k: b[k] for k in REAL_KEYS},
         "street": b["street"],
         "constant_guesses": guesses,
-        "ladder": {r: {k: v for k, v in res.items() if k not in ("persons", "constant_guesses")}
+        "ladder": {r: {k: v for k, v in res.items() if k not in ("persons", "constant_guesses", "street_tables")}
                    for r, res in results.items()},
         "rungs": {r: RUNGS[r] for r in results},
         "datasets": data,
@@ -202,6 +215,11 @@ def main(argv: list[str] | None = None) -> int:
         if d:
             lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['width']}x{d['height']} | {d['frames']} | "
                          f"{d['person_frames']} |")
+    if rows := weak_cases(b["street_tables"]):
+        lines += ["", f"## The best rung ({best}) on the street set, per action and distance", "",
+                  "| by | case | persons | body phi Acc(22.5) % | Acc(45) % | MAE deg | head phi Acc(22.5) % | "
+                  "MPJPE mm |",
+                  "|---|---|---|---|---|---|---|---|", *rows]
     renderer = next((d["gl_renderer"] for d in data.values() if d), "-")
     lines += ["", f"Renderer: {renderer}."]
     sheet = args.runs / best / "sim2real" / "real_persons_orientation.png"
