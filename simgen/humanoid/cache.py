@@ -97,11 +97,18 @@ def store(kind: str, key: dict, arrays: dict[str, np.ndarray]) -> Path | None:
 
 
 def _trim(folder: Path) -> None:
-    entries = list(folder.glob("*.npz"))
-    if len(entries) <= MAX_ENTRIES:
+    # Render workers share the folder: an entry listed here may be gone (another worker trimmed it) by the time
+    # it is looked at.
+    dated = []
+    for p in folder.glob("*.npz"):
+        try:
+            dated.append((p.stat().st_mtime, p))
+        except FileNotFoundError:
+            continue
+    if len(dated) <= MAX_ENTRIES:
         return
-    entries.sort(key=lambda p: p.stat().st_mtime)
-    for p in entries[: len(entries) - MAX_ENTRIES]:
+    dated.sort()
+    for _, p in dated[: len(dated) - MAX_ENTRIES]:
         p.unlink(missing_ok=True)
 
 

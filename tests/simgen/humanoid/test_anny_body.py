@@ -378,3 +378,26 @@ def test_segmentation_gives_each_skin_to_its_person(bodies):
     assert (owner == 0).sum() > 100 and (owner == 1).sum() > 100
     head = model.ngeom + model.skin("a/skin_head").id
     assert (part == head).sum() > 10  # a pixel tells the body part, as a geom does
+
+
+def test_cache_trim_keeps_the_newest_and_survives_entries_removed_by_another_worker(tmp_path, monkeypatch):
+    import os
+    from pathlib import Path
+
+    from simgen.humanoid import cache
+
+    monkeypatch.setenv("SIMGEN_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(cache, "MAX_ENTRIES", 3)
+    paths = [cache.store("bodies", {"i": i}, {"a": np.full(4, i)}) for i in range(3)]
+    for i, p in enumerate(paths):
+        os.utime(p, (1000 + i, 1000 + i))
+    real_glob = Path.glob
+
+    def glob_with_a_ghost(self, pattern):  # another worker removed this entry after it was listed
+        return [*real_glob(self, pattern), self / "ghost.npz"]
+
+    monkeypatch.setattr(Path, "glob", glob_with_a_ghost)
+    newest = cache.store("bodies", {"i": 3}, {"a": np.full(4, 3)})
+    left = sorted(p.name for p in real_glob(tmp_path / "bodies", "*.npz"))
+    assert left == sorted(p.name for p in [*paths[1:], newest])  # the oldest went
+    assert cache.load("bodies", {"i": 3})["a"].tolist() == [3, 3, 3, 3]
