@@ -121,3 +121,9 @@ for rung in "${RUNGS[@]}"; do
 done
 "$BIN/python" experiments/write_ladder.py --runs "$RUNS" --data "$OUT" --out "${DOCS:-docs}" \
   --script experiments/sim2real_ladder.sh --render-seconds "$render_s"
+# The best rung's predictions on all 104 real persons (the command is on docs/results.md).
+best=$("$BIN/python" -c "import json, sys; print(json.load(open(sys.argv[1]))['best_rung'])" "${DOCS:-docs}/results.json")
+rm -rf "$OUT/real_persons_predict"
+"$BIN/pedrec" predict "$SHARED/real_persons/images" --checkpoint "$RUNS/$best/last.pt" \
+  --boxes "$SHARED/real_persons/persons.json" --flip-test --no-draw \
+  --by-id "${DOCS:-docs}/sim2real/real_persons_predictions.json" --out "$OUT/real_persons_predict"

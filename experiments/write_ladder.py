@@ -85,6 +85,13 @@ def weak_cases(tables: dict) -> list[str]:
     return rows
 
 
+def predict_command(checkpoint: Path, docs: Path) -> str:
+    """The `pedrec predict` call that writes the committed predictions on the real persons."""
+    return (f"pedrec predict ../shared/data/real_persons/images --checkpoint {checkpoint} "
+            f"--boxes ../shared/data/real_persons/persons.json --flip-test --no-draw "
+            f"--by-id {docs}/sim2real/real_persons_predictions.json --out out/ladder/real_persons_predict")
+
+
 def ladder_plot(results: dict[str, dict], guesses: dict[str, dict], path: Path) -> None:
     """Two panels: real-photo body phi Acc(22.5) / Acc(45) and MAE per rung, with the constant guesses as lines."""
     import matplotlib
@@ -235,6 +242,13 @@ def main(argv: list[str] | None = None) -> int:
                   "Predicted body (yellow) and head (magenta) phi of all 104 persons; under each labelled person its "
                   "label and error (red above 90 deg):", "", "![orientation on real persons]"
                   "(images/real_persons_orientation.jpg)"]
+    lines += ["", "## Predictions on all 104 real persons", "",
+              f"`sim2real/real_persons_predictions.json` holds the best rung's ({best}) body and head phi of every "
+              "real person (crop-relative, degrees, with the flip test), made by the ladder script's last step:", "",
+              "```", predict_command(args.runs / best / "last.pt", args.out), "```", "",
+              f"The checkpoint is not committed (a training checkpoint of this size is over 50 MB with its optimiser "
+              f"state); it is rebuilt by `bash {args.script} {best}` (seed 0 in every rung, every render seed fixed "
+              "in the script)."]
     if args.notes.is_file():
         lines += ["", args.notes.read_text().rstrip()]
     atomic_write(args.out / "results.md", "\n".join(lines) + "\n")
