@@ -8,10 +8,11 @@
 #   d  + randomised sun and sky and the full camera effects (the scenes' defaults)
 #   e  d's renders + the training recipe: photometric augmentation and random erasing
 #   f  e + real 2D data: the 116 COCO train persons of ../shared/data/coco_train_mini
+#   f_long  f's recipe at the longer budget LADDER_LONG_EPOCHS x LADDER_EPOCH_SIZE (default 14 x 4096 samples)
 # Each rung is scored on the real persons (pedrec sim2real: body phi against the development labels, 2D OKS AP) and
 # on a SIM-C01-style street set in the realistic look. Writes docs/results.md + results.json + the ladder plot.
 # Every step resumes: run it again after an interruption.
-#   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: all rungs)
+#   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: a b c d e f f_long)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=experiments/common.sh
@@ -25,6 +26,7 @@ WORKERS=${WORKERS:-2}
 # The training budget of every rung (configs/sim2real_ladder_cpu.yaml: 6 x 4096 samples); smaller for a dry run.
 LADDER_EPOCHS=${LADDER_EPOCHS:-6}
 LADDER_EPOCH_SIZE=${LADDER_EPOCH_SIZE:-4096}
+LADDER_LONG_EPOCHS=${LADDER_LONG_EPOCHS:-14}
 
 # The old look: no photos, no buildings, the old props, fixed light, and of the camera effects only what the old
 # sensor had (read noise, defocus, exposure; the shard's JPEG quality as before).
@@ -91,7 +93,7 @@ set_recipe() {  # RECIPE=(the training settings of a rung)
   case $1 in
     a|b|c|d) RECIPE=(--set "data.train=$(train_sets "$1" "")") ;;
     e) RECIPE=(--set "data.train=$(train_sets d "")" --set augment.photometric.prob=0.8) ;;
-    f) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
+    f|f_long) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
          --set augment.photometric.prob=0.8) ;;
   esac
 }
@@ -106,16 +108,18 @@ score() {  # score RUN: the real persons and the street set
 
 RUNS=${RUNS:-runs/ladder}
 RUNGS=("$@")
-[ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f)
+[ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f f_long)
 render_val
 for rung in "${RUNGS[@]}"; do
   look=$rung
-  case $rung in e|f) look=d ;; esac
+  epochs=$LADDER_EPOCHS
+  case $rung in e|f|f_long) look=d ;; esac
+  [ "$rung" = f_long ] && epochs=$LADDER_LONG_EPOCHS
   render_look "$look"
   run=$RUNS/$rung
   set_recipe "$rung"
   train "$run" --config configs/sim2real_ladder_cpu.yaml --set "out=$run" "${RECIPE[@]}" \
-    --set "stages.0.unfrozen_epochs=$LADDER_EPOCHS" --set "data.epoch_size=$LADDER_EPOCH_SIZE" \
+    --set "stages.0.unfrozen_epochs=$epochs" --set "data.epoch_size=$LADDER_EPOCH_SIZE" \
     --set "data.val=[{kind: pedrec, name: sim_c01_val, path: ../$OUT/c01_val, max_samples: 256}]"
   score "$run"
 done

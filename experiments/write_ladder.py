@@ -23,6 +23,7 @@ RUNGS: dict[str, str] = {
     "d": "+ randomised sun and sky, full camera effects (the scenes' defaults)",
     "e": "+ photometric augmentation and random erasing in training",
     "f": "+ real 2D data: 116 COCO train persons (coco_train_mini)",
+    "f_long": "f's recipe, longer training budget",
 }
 #: The paper's SIM-trained model on real photographs (MEBOW val) and on SIM-C01 (body phi).
 PAPER_REAL = {"acc22_5": 0.802, "acc45": 0.947, "mae": 16.1}
@@ -179,11 +180,13 @@ def main(argv: list[str] | None = None) -> int:
     lines = [
         "# Results: the sim-to-real ladder",
         "",
-        f"Produced by `bash {args.script}` (renders, trains, scores and writes this page, `results.json` and the",
+        f"Produced by `bash {args.script} {' '.join(results)}` (renders, trains, scores and writes this page,"
+        " `results.json` and the",
         "plot). Every rung trains PedRecNet (ResNet-18, 128x96 input, allocentric orientation,",
         "configs/sim2real_ladder_cpu.yaml) from **random initialisation** (nothing can be downloaded on this machine,",
         "so no ImageNet or COCO weights), on the same rendered SIM-Circle + SIM-ROM person-frames, for the same number",
-        "of training samples; each rung adds one thing to the one below. Real photographs: the 49 persons of the",
+        "of training samples; each rung adds one thing to the one below (f_long: f's recipe, trained longer).",
+        "Real photographs: the 49 persons of the",
         "development half of ../shared/data/real_persons (body phi labelled by eye, about +-20 deg, crop-relative);",
         "they are never trained on and only choose between finished runs. Street set: a SIM-C01-style validation set",
         "in the realistic look (other seeds, bodies, appearances and clips than training).",
