@@ -20,6 +20,7 @@ import numpy as np
 def main(argv: list[str] | None = None) -> int:
     import torch
 
+    from pedrec.codecs import decode_orientation
     from pedrec.dataset.kinds import open_kind
     from pedrec.dataset.real_persons import read_phi_labels
     from pedrec.eval.inference import crop_box, load_predictor
@@ -48,7 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     opposite = np.array([p[i][angular_error(centres, y[i] + 180) <= 45].sum() for i in range(len(y))])
     result = {"checkpoint": str(args.checkpoint), "persons": len(y), "mass_near_label": float(near.mean()),
               "mass_opposite": float(opposite.mean()), "mass_sides": float(1 - near.mean() - opposite.mean())}
-    for name, phi in (("expectation", out.orientation[:, 0, 1].float().numpy()), ("argmax", centres[p.argmax(1)])):
+    expectation = decode_orientation(out.orientation.double().numpy())[:, 0, 1]  # [theta/180, phi/360] -> degrees
+    for name, phi in (("expectation", expectation), ("argmax", centres[p.argmax(1)])):
         e = angular_error(phi, y)
         result[name] = {"mae": float(e.mean()), "acc45": float((e <= 45).mean()), "gross90": int((e > 90).sum())}
     print(json.dumps(result))
