@@ -86,6 +86,12 @@ def weak_cases(tables: dict) -> list[str]:
     return rows
 
 
+def ckpt_size(path: Path) -> str:
+    """'last.pt is N MB' (or that it is not on this machine)."""
+    return f"last.pt is {path.stat().st_size / 1e6:.0f} MB with its optimiser state" if path.is_file() else \
+        "last.pt is not on this machine"
+
+
 def predict_command(checkpoint: Path, docs: Path) -> str:
     """The `pedrec predict` call that writes the committed predictions on the real persons."""
     return (f"pedrec predict ../shared/data/real_persons/images --checkpoint {checkpoint} "
@@ -249,9 +255,9 @@ def main(argv: list[str] | None = None) -> int:
               f"`sim2real/real_persons_predictions.json` holds the best rung's ({best}) body and head phi of every "
               "real person (crop-relative, degrees, with the flip test), made by the ladder script's last step:", "",
               "```", predict_command(args.runs / best / "last.pt", args.out), "```", "",
-              f"The checkpoint is not committed (a training checkpoint of this size is over 50 MB with its optimiser "
-              f"state); it is rebuilt by `bash {args.script} {best}` (seed 0 in every rung, every render seed fixed "
-              "in the script)."]
+              f"The checkpoint is not committed: {ckpt_size(args.runs / best / 'last.pt')}, and the weights alone "
+              f"of this ResNet-18 PedRecNet are over 50 MB. It is rebuilt by `bash {args.script} {best}` (seed 0 in "
+              "every rung, every render seed fixed in the script)."]
     if args.notes.is_file():
         lines += ["", args.notes.read_text().rstrip()]
     atomic_write(args.out / "results.md", "\n".join(lines) + "\n")
