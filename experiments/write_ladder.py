@@ -13,6 +13,9 @@ import argparse
 import json
 from pathlib import Path
 
+from write_results import _num, _pct  # the sim-to-sim page's formatting (this folder is on sys.path)
+from write_results import _optional_json as _json
+
 from pedrec.atomic import atomic_write, atomic_write_json
 
 #: rung -> what it adds to the one below (experiments/sim2real_ladder.sh).
@@ -32,18 +35,6 @@ REAL_KEYS = ("real_body_phi_acc22_5", "real_body_phi_acc45", "real_body_phi_mae"
              "real_body_phi_gross90", "real_body_phi_n", "real_2d_ap", "real_pck02")
 STREET_KEYS = ("body_phi_acc22_5", "body_phi_acc45", "body_phi_mae", "head_phi_acc22_5", "head_phi_acc45",
                "head_phi_mae", "mpjpe_mm", "pck_0_2", "n")
-
-
-def _pct(v: float | None) -> str:
-    return "-" if v is None else f"{100 * v:.1f}"
-
-
-def _num(v: float | None, fmt: str = "{:.1f}") -> str:
-    return "-" if v is None else fmt.format(v)
-
-
-def _json(path: Path) -> dict | None:
-    return json.loads(path.read_text()) if path.is_file() else None
 
 
 def _manifest(path: Path) -> dict | None:
