@@ -13,6 +13,7 @@ import argparse
 import json
 from pathlib import Path
 
+import yaml
 from write_results import _num, _pct  # the sim-to-sim page's formatting (this folder is on sys.path)
 from write_results import _optional_json as _json
 
@@ -27,6 +28,7 @@ RUNGS: dict[str, str] = {
     "e": "+ photometric augmentation and random erasing in training",
     "f": "+ real 2D data: 116 COCO train persons (coco_train_mini)",
     "f_long": "f's recipe, longer training budget",
+    "f_longer": "f_long's weights trained further (a warm restart)",
 }
 #: The paper's SIM-trained model on real photographs (MEBOW val) and on SIM-C01 (body phi).
 PAPER_REAL = {"acc22_5": 0.802, "acc45": 0.947, "mae": 16.1}
@@ -46,20 +48,35 @@ def _manifest(path: Path) -> dict | None:
             "gl_renderer": m["render"].get("renderer")}
 
 
+def init_chain(run: Path) -> list[Path]:
+    """The run, then the run its init_checkpoint came from, and so on (the folders whose training its weights hold)."""
+    chain: list[Path] = []
+    while (run / "metrics.jsonl").is_file() and run.resolve() not in {r.resolve() for r in chain}:
+        chain.append(run)
+        cfg = yaml.safe_load((run / "config.yaml").read_text()) if (run / "config.yaml").is_file() else None
+        if not (cfg or {}).get("init_checkpoint"):
+            break
+        run = Path(cfg["init_checkpoint"]).parent
+    return chain
+
+
+def training(run: Path) -> tuple[float, int, int]:
+    """Seconds, samples and epochs a run's weights were trained for, counting the runs of its init chain."""
+    rows = [json.loads(line) for r in init_chain(run) for line in (r / "metrics.jsonl").read_text().splitlines()
+            if line.strip()]
+    return (sum(float(e.get("seconds", 0.0)) for e in rows), sum(int(e.get("samples", 0)) for e in rows), len(rows))
+
+
 def rung_result(run: Path) -> dict | None:
     """The figures of one finished rung (None when it has no real-photo score yet)."""
     s2r = _json(run / "sim2real" / "sim2real.json")
     if s2r is None:
         return None
     street = _json(run / "eval_c01" / "metrics.json") or {}
-    epochs = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines() if line.strip()] \
-        if (run / "metrics.jsonl").is_file() else []
     out = {k: s2r.get(k) for k in REAL_KEYS}
     out["constant_guesses"] = s2r.get("constant_guesses", {})
     out["street"] = {k: street.get(k) for k in STREET_KEYS}
-    out["train_seconds"] = sum(float(e.get("seconds", 0.0)) for e in epochs)
-    out["train_samples"] = sum(int(e.get("samples", 0)) for e in epochs)
-    out["train_epochs"] = len(epochs)
+    out["train_seconds"], out["train_samples"], out["train_epochs"] = training(run)
     out["persons"] = s2r.get("persons", [])
     out["street_tables"] = street.get("tables", {})
     return out
@@ -182,7 +199,8 @@ def main(argv: list[str] | None = None) -> int:
         "plot). Every rung trains PedRecNet (ResNet-18, 128x96 input, allocentric orientation,",
         "configs/sim2real_ladder_cpu.yaml) from **random initialisation** (nothing can be downloaded on this machine,",
         "so no ImageNet or COCO weights), on the same rendered SIM-Circle + SIM-ROM person-frames, for the same number",
-        "of training samples; each rung adds one thing to the one below (f_long: f's recipe, trained longer).",
+        "of training samples; each rung adds one thing to the one below (f_long: f's recipe, trained longer; f_longer:",
+        "f_long's weights trained further, its training column counting both).",
         "Real photographs: the 49 persons of the",
         "development half of ../shared/data/real_persons (body phi labelled by eye, about +-20 deg, crop-relative);",
         "they are never trained on and only choose between finished runs. Street set: a SIM-C01-style validation set",
@@ -242,12 +260,15 @@ def main(argv: list[str] | None = None) -> int:
                   "Predicted body (yellow) and head (magenta) phi of all 104 persons; under each labelled person its "
                   "label and error (red above 90 deg):", "", "![orientation on real persons]"
                   "(images/real_persons_orientation.jpg)"]
+    chain = [r for r in RUNGS if any(c.name == r or c.resolve() == (args.runs / r).resolve()
+                                     for c in init_chain(args.runs / best))]
+    rebuild = " ".join(chain or [best])
     lines += ["", "## Predictions on all 104 real persons", "",
               f"`sim2real/real_persons_predictions.json` holds the best rung's ({best}) body and head phi of every "
               "real person (crop-relative, degrees, with the flip test), made by the ladder script's last step:", "",
               "```", predict_command(args.runs / best / "last.pt", args.out), "```", "",
               f"The checkpoint is not committed: {ckpt_size(args.runs / best / 'last.pt')}, and the weights alone "
-              f"of this ResNet-18 PedRecNet are over 50 MB. It is rebuilt by `bash {args.script} {best}` (seed 0 in "
+              f"of this ResNet-18 PedRecNet are over 50 MB. It is rebuilt by `bash {args.script} {rebuild}` (seed 0 in "
               "every rung, every render seed fixed in the script)."]
     if args.notes.is_file():
         lines += ["", args.notes.read_text().rstrip()]

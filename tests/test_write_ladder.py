@@ -1,0 +1,73 @@
+"""experiments/write_ladder.py: the ladder page from finished rung folders (best rung, training budget, rebuild)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
+
+
+@pytest.fixture
+def write_ladder(monkeypatch):
+    monkeypatch.syspath_prepend(str(EXPERIMENTS))  # the scripts import their sibling write_results
+    sys.modules.pop("write_ladder", None)
+    import write_ladder
+
+    return write_ladder
+
+
+GUESSES = {"270": {"acc22_5": 0.347, "acc45": 0.449, "mae": 74.9, "gross": 14, "n": 49}}
+
+
+def _run(root: Path, name: str, mae: float, epochs: int, init: Path | None = None) -> Path:
+    run = root / name
+    (run / "sim2real").mkdir(parents=True)
+    (run / "eval_c01").mkdir()
+    (run / "sim2real" / "sim2real.json").write_text(json.dumps({
+        "real_body_phi_acc22_5": 0.2, "real_body_phi_acc45": 0.4, "real_body_phi_mae": mae,
+        "real_body_phi_median": mae, "real_body_phi_gross90": 20, "real_body_phi_n": 49, "real_2d_ap": 0.1,
+        "real_pck02": 0.3, "constant_guesses": GUESSES, "persons": []}))
+    (run / "eval_c01" / "metrics.json").write_text(json.dumps({
+        "body_phi_acc22_5": 0.5, "body_phi_acc45": 0.7, "body_phi_mae": 40.0, "head_phi_acc22_5": 0.4,
+        "mpjpe_mm": 170.0, "n": 100, "tables": {}}))
+    (run / "metrics.jsonl").write_text(
+        "".join(json.dumps({"epoch": e, "samples": 4096, "seconds": 200.0}) + "\n" for e in range(epochs)))
+    (run / "config.yaml").write_text(yaml.safe_dump({"init_checkpoint": str(init) if init else ""}))
+    return run
+
+
+def test_best_rung_counts_its_init_chain_and_names_the_rebuild(tmp_path, write_ladder):
+    runs, docs = tmp_path / "runs", tmp_path / "docs"
+    _run(runs, "a", mae=83.0, epochs=6)
+    long = _run(runs, "f_long", mae=80.0, epochs=14)
+    _run(runs, "f_longer", mae=70.0, epochs=12, init=long / "last.pt")
+    assert write_ladder.main(["--runs", str(runs), "--data", str(tmp_path / "none"), "--out", str(docs),
+                              "--notes", str(tmp_path / "no_notes.md")]) == 0
+
+    summary = json.loads((docs / "results.json").read_text())
+    assert summary["best_rung"] == "f_longer"
+    assert summary["real_body_phi_mae"] == 70.0
+    # f_longer's weights hold f_long's 14 epochs and its own 12; a and f_long count only their own.
+    assert summary["ladder"]["f_longer"]["train_samples"] == 26 * 4096
+    assert summary["ladder"]["f_longer"]["train_epochs"] == 26
+    assert summary["ladder"]["f_long"]["train_samples"] == 14 * 4096
+    assert summary["ladder"]["a"]["train_seconds"] == 6 * 200.0
+    assert list(summary["ladder"]) == ["a", "f_long", "f_longer"]
+
+    page = (docs / "results.md").read_text()
+    assert "| **f_longer** |" in page and "| a |" in page
+    assert f"{26 * 4096} samples, {26 * 200 / 60:.0f} min" in page
+    assert "sim2real_ladder.sh f_long f_longer`" in page  # rebuilding needs the run it started from
+    assert "constant guess 270 deg" in page
+    assert (docs / "images" / "sim2real_ladder.png").stat().st_size > 0
+
+
+def test_no_finished_rung_is_a_clear_error(tmp_path, write_ladder):
+    (tmp_path / "runs").mkdir()
+    with pytest.raises(SystemExit, match="no finished rung under"):
+        write_ladder.main(["--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "docs")])
