@@ -13,11 +13,13 @@ import argparse
 import json
 from pathlib import Path
 
+import numpy as np
 import yaml
 from write_results import _num, _pct  # the sim-to-sim page's formatting (this folder is on sys.path)
 from write_results import _optional_json as _json
 
 from pedrec.atomic import atomic_write, atomic_write_json
+from pedrec.eval.metrics import orientation_errors
 
 #: rung -> what it adds to the one below (experiments/sim2real_ladder.sh).
 RUNGS: dict[str, str] = {
@@ -80,6 +82,52 @@ def rung_result(run: Path) -> dict | None:
     out["persons"] = s2r.get("persons", [])
     out["street_tables"] = street.get("tables", {})
     return out
+
+
+def street_phi_errors(run: Path) -> np.ndarray | None:
+    """Per-person body phi errors (deg) of a rung on the street set, in the order of its predictions.npz."""
+    path = run / "eval_c01" / "predictions.npz"
+    if not path.is_file():
+        return None
+    with np.load(path) as z:
+        m = z["gt_has_body_phi"].astype(bool)
+        return orientation_errors(z["pred_body"][m, 1], z["gt_body"][m, 1], "phi")
+
+
+def real_phi_errors(persons: list[dict], labels: dict[str, float]) -> np.ndarray | None:
+    """Body phi errors (deg) on the labelled real persons, in the labels' order (None unless all are predicted)."""
+    pred = {p["id"]: p["body_phi"] for p in persons}
+    if not labels or any(k not in pred for k in labels):
+        return None
+    return orientation_errors(np.array([pred[k] for k in labels]), np.array(list(labels.values())), "phi")
+
+
+def paired_difference(
+    e0: np.ndarray, e1: np.ndarray, resamples: int = 4000, seed: int = 0
+) -> tuple[float, float, float]:
+    """Mean of e1 - e0 with a 95 % paired-bootstrap interval (the same persons scored by two models)."""
+    d = np.asarray(e1, np.float64) - np.asarray(e0, np.float64)
+    idx = np.random.default_rng(seed).integers(0, len(d), size=(resamples, len(d)))
+    lo, hi = np.percentile(d[idx].mean(axis=1), [2.5, 97.5])
+    return float(d.mean()), float(lo), float(hi)
+
+
+def neighbour_rows(runs: Path, results: dict[str, dict], labels: dict[str, float]) -> list[str]:
+    """Markdown rows: each rung against the one below it, body phi MAE change on the street set and real persons."""
+    rows, names = [], list(results)
+    for r0, r1 in zip(names, names[1:], strict=False):
+        cells = []
+        for e0, e1 in ((street_phi_errors(runs / r0), street_phi_errors(runs / r1)),
+                       (real_phi_errors(results[r0]["persons"], labels),
+                        real_phi_errors(results[r1]["persons"], labels))):
+            if e0 is None or e1 is None or len(e0) != len(e1):
+                cells.append("-")
+                continue
+            mean, lo, hi = paired_difference(e0, e1)
+            verdict = "better" if hi < 0 else "worse" if lo > 0 else "no clear change"
+            cells.append(f"{mean:+.1f} [{lo:+.1f}, {hi:+.1f}] ({verdict})")
+        rows.append(f"| {r0} -> {r1} | {cells[0]} | {cells[1]} |")
+    return rows
 
 
 def weak_cases(tables: dict) -> list[str]:
@@ -163,6 +211,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("docs"))
     ap.add_argument("--notes", type=Path, default=Path(__file__).with_name("ladder_notes.md"),
                     help="Markdown appended to results.md (the assessment; skipped when missing)")
+    ap.add_argument("--labels", type=Path, default=Path("../shared/data/real_persons/body_phi_dev.json"),
+                    help="the real persons' development labels, for the paired differences (skipped when missing)")
     ap.add_argument("--script", default="experiments/sim2real_ladder.sh")
     ap.add_argument("--render-seconds", type=float, default=0.0)
     args = ap.parse_args(argv)
@@ -245,6 +295,14 @@ def main(argv: list[str] | None = None) -> int:
                   "| by | case | persons | body phi Acc(22.5) % | Acc(45) % | MAE deg | head phi Acc(22.5) % | "
                   "MPJPE mm |",
                   "|---|---|---|---|---|---|---|---|", *rows]
+    labels = {k: float(v) for k, v in (_json(args.labels) or {}).get("labels", {}).items()}
+    if len(results) > 1 and (rows := neighbour_rows(args.runs, results, labels)):
+        lines += ["", "## What each rung changes, with its uncertainty", "",
+                  "Body phi MAE of each rung minus the rung above it in the table, on the same persons (negative:",
+                  "better), with a 95 % paired-bootstrap interval (4000 resamples of the persons). \"no clear",
+                  "change\" means the interval holds 0: on 49 real persons a change of a few degrees is noise.", "",
+                  "| step | street set body phi MAE change, deg | real persons body phi MAE change, deg |",
+                  "|---|---|---|", *rows]
     renderer = next((d["gl_renderer"] for d in data.values() if d), "-")
     lines += ["", f"Renderer: {renderer}."]
     sheet = args.runs / best / "sim2real" / "real_persons_orientation.png"

@@ -6,6 +6,7 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -24,6 +25,9 @@ def write_ladder(monkeypatch):
 GUESSES = {"270": {"acc22_5": 0.347, "acc45": 0.449, "mae": 74.9, "gross": 14, "n": 49}}
 
 
+LABELS = {f"p{i:03d}": float(10 * i) for i in range(30)}
+
+
 def _run(root: Path, name: str, mae: float, epochs: int, init: Path | None = None) -> Path:
     run = root / name
     (run / "sim2real").mkdir(parents=True)
@@ -31,7 +35,10 @@ def _run(root: Path, name: str, mae: float, epochs: int, init: Path | None = Non
     (run / "sim2real" / "sim2real.json").write_text(json.dumps({
         "real_body_phi_acc22_5": 0.2, "real_body_phi_acc45": 0.4, "real_body_phi_mae": mae,
         "real_body_phi_median": mae, "real_body_phi_gross90": 20, "real_body_phi_n": 49, "real_2d_ap": 0.1,
-        "real_pck02": 0.3, "constant_guesses": GUESSES, "persons": []}))
+        "real_pck02": 0.3, "constant_guesses": GUESSES,
+        # every labelled person predicted `mae` deg off, alternating sides
+        "persons": [{"id": k, "body_phi": (v + (mae if i % 2 else -mae)) % 360}
+                    for i, (k, v) in enumerate(LABELS.items())]}))
     (run / "eval_c01" / "metrics.json").write_text(json.dumps({
         "body_phi_acc22_5": 0.5, "body_phi_acc45": 0.7, "body_phi_mae": 40.0, "head_phi_acc22_5": 0.4,
         "mpjpe_mm": 170.0, "n": 100, "tables": {}}))
@@ -46,8 +53,9 @@ def test_best_rung_counts_its_init_chain_and_names_the_rebuild(tmp_path, write_l
     _run(runs, "a", mae=83.0, epochs=6)
     long = _run(runs, "f_long", mae=80.0, epochs=14)
     _run(runs, "f_longer", mae=70.0, epochs=12, init=long / "last.pt")
+    (tmp_path / "labels.json").write_text(json.dumps({"labels": LABELS}))
     assert write_ladder.main(["--runs", str(runs), "--data", str(tmp_path / "none"), "--out", str(docs),
-                              "--notes", str(tmp_path / "no_notes.md")]) == 0
+                              "--notes", str(tmp_path / "no_notes.md"), "--labels", str(tmp_path / "labels.json")]) == 0
 
     summary = json.loads((docs / "results.json").read_text())
     assert summary["best_rung"] == "f_longer"
@@ -64,6 +72,9 @@ def test_best_rung_counts_its_init_chain_and_names_the_rebuild(tmp_path, write_l
     assert f"{26 * 4096} samples, {26 * 200 / 60:.0f} min" in page
     assert "sim2real_ladder.sh f_long f_longer`" in page  # rebuilding needs the run it started from
     assert "constant guess 270 deg" in page
+    # the neighbour table: real persons 83 -> 80 -> 70 deg off, identical on every person, so the interval is a point
+    assert "| a -> f_long | - | -3.0 [-3.0, -3.0] (better) |" in page
+    assert "| f_long -> f_longer | - | -10.0 [-10.0, -10.0] (better) |" in page
     assert (docs / "images" / "sim2real_ladder.png").stat().st_size > 0
 
 
@@ -71,3 +82,12 @@ def test_no_finished_rung_is_a_clear_error(tmp_path, write_ladder):
     (tmp_path / "runs").mkdir()
     with pytest.raises(SystemExit, match="no finished rung under"):
         write_ladder.main(["--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "docs")])
+
+
+def test_paired_difference_tells_noise_from_a_change(write_ladder):
+    rng = np.random.default_rng(1)
+    e0 = rng.uniform(0, 180, 500)
+    mean, lo, hi = write_ladder.paired_difference(e0, e0 - 5.0 + rng.normal(0, 1, 500))
+    assert hi < 0 and abs(mean + 5.0) < 0.3
+    mean, lo, hi = write_ladder.paired_difference(e0, rng.permutation(e0))  # the same errors, other persons
+    assert lo < 0 < hi and abs(mean) < 1e-9
