@@ -300,7 +300,10 @@ def main(argv: list[str] | None = None) -> int:
         lines += ["", "## What each rung changes, with its uncertainty", "",
                   "Body phi MAE of each rung minus the rung above it in the table, on the same persons (negative:",
                   "better), with a 95 % paired-bootstrap interval (4000 resamples of the persons). \"no clear",
-                  "change\" means the interval holds 0: on 49 real persons a change of a few degrees is noise.", "",
+                  "change\" means the interval holds 0: on 49 real persons a change of a few degrees is noise. The",
+                  "interval covers the choice of persons, not the training seed (one run per rung), and treats the",
+                  "street set's person-frames as independent (frames of one clip are not), so there it is optimistic.",
+                  "",
                   "| step | street set body phi MAE change, deg | real persons body phi MAE change, deg |",
                   "|---|---|---|", *rows]
     renderer = next((d["gl_renderer"] for d in data.values() if d), "-")
