@@ -19,6 +19,7 @@ from write_results import _num, _pct  # the sim-to-sim page's formatting (this f
 from write_results import _optional_json as _json
 
 from pedrec.atomic import atomic_write, atomic_write_json
+from pedrec.dataset.real_persons import read_phi_labels
 from pedrec.eval.metrics import orientation_errors
 
 #: rung -> what it adds to the one below (experiments/sim2real_ladder.sh).
@@ -295,7 +296,7 @@ def main(argv: list[str] | None = None) -> int:
                   "| by | case | persons | body phi Acc(22.5) % | Acc(45) % | MAE deg | head phi Acc(22.5) % | "
                   "MPJPE mm |",
                   "|---|---|---|---|---|---|---|---|", *rows]
-    labels = {k: float(v) for k, v in (_json(args.labels) or {}).get("labels", {}).items()}
+    labels = read_phi_labels(args.labels) if args.labels.is_file() else {}
     if len(results) > 1 and (rows := neighbour_rows(args.runs, results, labels)):
         lines += ["", "## What each rung changes, with its uncertainty", "",
                   "Body phi MAE of each rung minus the rung above it in the table, on the same persons (negative:",
