@@ -322,9 +322,7 @@ def main(argv: list[str] | None = None) -> int:
                   "Predicted body (yellow) and head (magenta) phi of all 104 persons; under each labelled person its "
                   "label and error (red above 90 deg):", "", "![orientation on real persons]"
                   "(images/real_persons_orientation.jpg)"]
-    chain = [r for r in RUNGS if any(c.name == r or c.resolve() == (args.runs / r).resolve()
-                                     for c in init_chain(args.runs / best))]
-    rebuild = " ".join(chain or [best])
+    rebuild = " ".join(c.name for c in reversed(init_chain(args.runs / best)) if c.name in RUNGS) or best
     lines += ["", "## Predictions on all 104 real persons", "",
               f"`sim2real/real_persons_predictions.json` holds the best rung's ({best}) body and head phi of every "
               "real person (crop-relative, degrees, with the flip test), made by the ladder script's last step:", "",
