@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pedrec.skeleton import FLIP_PERMUTATION, ROOT_JOINT
+from pedrec.skeleton import FLIP_PERMUTATION, JOINT_INDEX, ROOT_JOINT
 
 #: MuJoCo cameras look along -z with +y up; the PedRec camera frame negates z.
 MUJOCO_CAM_TO_PEDREC: np.ndarray = np.diag([1.0, 1.0, -1.0])
@@ -156,6 +156,27 @@ def root_relative(joints_cam: np.ndarray) -> np.ndarray:
     """Camera-frame joints (..., 26, 3) -> hip-relative (hip_center at the origin), same axes."""
     j = np.asarray(joints_cam, dtype=np.float64)
     return j - j[..., ROOT_JOINT : ROOT_JOINT + 1, :]
+
+
+_LEFT_RIGHT = ((JOINT_INDEX["left_hip"], JOINT_INDEX["right_hip"]),
+               (JOINT_INDEX["left_shoulder"], JOINT_INDEX["right_shoulder"]))
+
+
+def body_phi_from_joints(joints: np.ndarray) -> np.ndarray:
+    """Body phi (deg) read off camera-frame 3D joints (..., 26, 3): the horizontal direction perpendicular to the
+    body's left-right axis (left minus right hip, plus left minus right shoulder), on the side the person faces.
+
+    Not the labels' definition (simgen labels the root's forward vector; :mod:`simgen.labels`): a geometric
+    read-out for skeletons without orientation labels or for a model's predicted 3D pose, a few degrees off the
+    labels on an upright body and undefined (NaN) when the axis is vertical.
+    """
+    j = np.asarray(joints, dtype=np.float64)
+    axis = sum(j[..., a, :] - j[..., b, :] for a, b in _LEFT_RIGHT)
+    # forward = up x axis: with y up and z into the scene, a person whose left points to image-right faces the
+    # camera (phi 270).
+    fx, fz = axis[..., 2], -axis[..., 0]
+    phi = wrap_degrees(np.degrees(np.arctan2(fz, fx)))
+    return np.where(np.hypot(fx, fz) > 1e-9, phi, np.nan)
 
 
 # --- allocentric (ray-relative) orientation ---------------------------------------------------

@@ -126,3 +126,36 @@ def test_pixel_ray_recovers_the_ray_of_the_projected_point():
                                g.allocentric_to_camera_phi([200.0, 10.0], points), atol=1e-9)
     centre = g.pixel_ray(np.array([240.0, 180.0]), K[0])
     assert g.ray_azimuth(centre) == pytest.approx(90.0)
+
+
+def _facing_camera_skeleton() -> np.ndarray:
+    """A stick figure facing the camera (phi 270): its left side at image-right (+x), hips below the shoulders."""
+    from pedrec.skeleton import JOINT_INDEX as J
+
+    j = np.zeros((26, 3))
+    j[J["left_hip"]], j[J["right_hip"]] = [90.0, 0.0, 0.0], [-90.0, 0.0, 0.0]
+    j[J["left_shoulder"]], j[J["right_shoulder"]] = [180.0, 500.0, 10.0], [-180.0, 500.0, -10.0]
+    j[J["nose"]] = [0.0, 700.0, -100.0]
+    return j
+
+
+def test_body_phi_from_joints_follows_rotation_and_flip():
+    j = _facing_camera_skeleton()
+    # The left shoulder 20 mm further away than the right: turned a little towards image-right (phi 0 = 360).
+    assert g.body_phi_from_joints(j) == pytest.approx(270.0 + np.degrees(np.arctan2(20.0, 540.0)), abs=1e-9)
+    for deg in (0.0, 33.0, 90.0, 181.5, 300.0):
+        rotated = j @ g.rotation_about_y(deg).T
+        phi = g.body_phi_from_joints(rotated)
+        assert g.angular_error(phi, g.body_phi_from_joints(j) + deg) < 1e-9
+        # A mirrored image mirrors the read-out the way the labels are mirrored.
+        assert g.angular_error(g.body_phi_from_joints(g.flip_joints_3d(rotated)), g.flip_phi(phi)) < 1e-9
+    stacked = np.stack([j, j @ g.rotation_about_y(90.0).T])
+    np.testing.assert_allclose(g.body_phi_from_joints(stacked), [272.12, 2.12], atol=0.01)
+
+
+def test_body_phi_from_joints_is_nan_for_a_vertical_left_right_axis():
+    from pedrec.skeleton import JOINT_INDEX as J
+
+    j = np.zeros((26, 3))
+    j[J["left_hip"]], j[J["left_shoulder"]] = [0.0, 100.0, 0.0], [0.0, 100.0, 0.0]
+    assert np.isnan(g.body_phi_from_joints(j))

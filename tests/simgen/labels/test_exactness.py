@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from pedrec.geometry import angular_error, project
+from pedrec.geometry import angular_error, body_phi_from_joints, project
 from pedrec.skeleton import JOINT_INDEX, NUM_JOINTS
 from simgen.episode import CAMERA_NAME, ActorPlan, EpisodePlan, actor_infos, build_scene, pose_frame
 from simgen.humanoid.appearance import sample_appearance
@@ -147,6 +147,9 @@ def test_rotating_actor_changes_phi_by_exactly_d_and_head_tilt_raises_theta(body
         assert angular_error(phis[i] - phis[0], d) < 0.01
     # Facing +x in the world, seen from -y: the person faces image-right (phi 0) when yaw = 0.
     assert angular_error(phis[0], yaws[0]) < 0.01
+    # The geometric read-out of the labelled joints agrees with the root's forward vector on an upright body.
+    from_joints = body_phi_from_joints(np.stack([rec["joints_3d"] for rec in recs[: len(yaws)]]))
+    assert np.max(angular_error(from_joints, phis)) < 5.0, (from_joints, phis)
     assert recs[-1]["head_orientation"][0] > recs[len(yaws) - 1]["head_orientation"][0] + 10.0
     assert recs[-1]["body_orientation"][0] == pytest.approx(recs[len(yaws) - 1]["body_orientation"][0], abs=1e-6)
 
