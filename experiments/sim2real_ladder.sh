@@ -10,10 +10,11 @@
 #   f  e + real 2D data: the 116 COCO train persons of ../shared/data/coco_train_mini
 #   f_long  f's recipe at the longer budget LADDER_LONG_EPOCHS x LADDER_EPOCH_SIZE (default 14 x 4096 samples)
 #   f_longer  f_long's weights trained LADDER_LONGER_EPOCHS more epochs (default 12; a warm restart of the schedule)
+#   f_longest  f_longer's weights trained LADDER_LONGEST_EPOCHS more epochs (default 20)
 # Each rung is scored on the real persons (pedrec sim2real: body phi against the development labels, 2D OKS AP) and
 # on a SIM-C01-style street set in the realistic look. Writes docs/results.md + results.json + the ladder plot.
 # Every step resumes: run it again after an interruption.
-#   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: a b c d e f f_long f_longer)
+#   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: a b c d e f f_long f_longer f_longest)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=experiments/common.sh
@@ -29,6 +30,7 @@ LADDER_EPOCHS=${LADDER_EPOCHS:-6}
 LADDER_EPOCH_SIZE=${LADDER_EPOCH_SIZE:-4096}
 LADDER_LONG_EPOCHS=${LADDER_LONG_EPOCHS:-14}
 LADDER_LONGER_EPOCHS=${LADDER_LONGER_EPOCHS:-12}
+LADDER_LONGEST_EPOCHS=${LADDER_LONGEST_EPOCHS:-20}
 
 # The old look: no photos, no buildings, the old props, fixed light, and of the camera effects only what the old
 # sensor had (read noise, defocus, exposure; the shard's JPEG quality as before).
@@ -95,7 +97,7 @@ set_recipe() {  # RECIPE=(the training settings of a rung)
   case $1 in
     a|b|c|d) RECIPE=(--set "data.train=$(train_sets "$1" "")") ;;
     e) RECIPE=(--set "data.train=$(train_sets d "")" --set augment.photometric.prob=0.8) ;;
-    f|f_long|f_longer) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
+    f|f_long|f_longer|f_longest) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
          --set augment.photometric.prob=0.8) ;;
   esac
 }
@@ -110,21 +112,22 @@ score() {  # score RUN: the real persons and the street set
 
 RUNS=${RUNS:-runs/ladder}
 RUNGS=("$@")
-[ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f f_long f_longer)
+[ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f f_long f_longer f_longest)
 render_val
 for rung in "${RUNGS[@]}"; do
   look=$rung
   epochs=$LADDER_EPOCHS
-  init=()
-  case $rung in e|f|f_long|f_longer) look=d ;; esac
+  rung_args=()
+  case $rung in e|f|f_long|f_longer|f_longest) look=d ;; esac
   [ "$rung" = f_long ] && epochs=$LADDER_LONG_EPOCHS
-  [ "$rung" = f_longer ] && epochs=$LADDER_LONGER_EPOCHS && init=(--set "init_checkpoint=../$RUNS/f_long/last.pt")
+  [ "$rung" = f_longer ] && epochs=$LADDER_LONGER_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_long/last.pt")
+  [ "$rung" = f_longest ] && epochs=$LADDER_LONGEST_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longer/last.pt")
   render_look "$look"
   run=$RUNS/$rung
   set_recipe "$rung"
   train "$run" --config configs/sim2real_ladder_cpu.yaml --set "out=$run" "${RECIPE[@]}" \
     --set "stages.0.unfrozen_epochs=$epochs" --set "data.epoch_size=$LADDER_EPOCH_SIZE" \
-    --set "data.val=[{kind: pedrec, name: sim_c01_val, path: ../$OUT/c01_val, max_samples: 256}]" "${init[@]}"
+    --set "data.val=[{kind: pedrec, name: sim_c01_val, path: ../$OUT/c01_val, max_samples: 256}]" "${rung_args[@]}"
   score "$run"
 done
 "$BIN/python" experiments/write_ladder.py --runs "$RUNS" --data "$OUT" --out "${DOCS:-docs}" \
