@@ -193,7 +193,7 @@ def ladder_plot(results: dict[str, dict], guesses: dict[str, dict], path: Path) 
     ax2b.set_ylim(bottom=0)
     for ax in (ax1, ax2):
         ax.set_xticks(list(x))
-        ax.set_xticklabels(rungs)
+        ax.set_xticklabels(rungs, rotation=30, ha="right", rotation_mode="anchor")
         ax.set_xlabel("rung")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="best")
