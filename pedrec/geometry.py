@@ -166,7 +166,7 @@ def body_phi_from_joints(joints: np.ndarray) -> np.ndarray:
     """Body phi (deg) read off camera-frame 3D joints (..., 26, 3): the horizontal direction perpendicular to the
     body's left-right axis (left minus right hip, plus left minus right shoulder), on the side the person faces.
 
-    Not the labels' definition (simgen labels the root's forward vector; :mod:`simgen.labels`): a geometric
+    Not the labels' definition (the simulator labels the body root's forward vector): a geometric
     read-out for skeletons without orientation labels or for a model's predicted 3D pose, a few degrees off the
     labels on an upright body and undefined (NaN) when the axis is vertical.
     """

@@ -3,6 +3,7 @@ import pytest
 
 from pedrec import geometry as g
 from pedrec.skeleton import FLIP_PERMUTATION
+from pedrec.skeleton import JOINT_INDEX as J
 
 
 def test_angle_convention_cardinal_directions():
@@ -130,12 +131,9 @@ def test_pixel_ray_recovers_the_ray_of_the_projected_point():
 
 def _facing_camera_skeleton() -> np.ndarray:
     """A stick figure facing the camera (phi 270): its left side at image-right (+x), hips below the shoulders."""
-    from pedrec.skeleton import JOINT_INDEX as J
-
     j = np.zeros((26, 3))
     j[J["left_hip"]], j[J["right_hip"]] = [90.0, 0.0, 0.0], [-90.0, 0.0, 0.0]
     j[J["left_shoulder"]], j[J["right_shoulder"]] = [180.0, 500.0, 10.0], [-180.0, 500.0, -10.0]
-    j[J["nose"]] = [0.0, 700.0, -100.0]
     return j
 
 
@@ -154,8 +152,6 @@ def test_body_phi_from_joints_follows_rotation_and_flip():
 
 
 def test_body_phi_from_joints_is_nan_for_a_vertical_left_right_axis():
-    from pedrec.skeleton import JOINT_INDEX as J
-
     j = np.zeros((26, 3))
     j[J["left_hip"]], j[J["left_shoulder"]] = [0.0, 100.0, 0.0], [0.0, 100.0, 0.0]
     assert np.isnan(g.body_phi_from_joints(j))
