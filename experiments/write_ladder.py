@@ -304,7 +304,8 @@ def main(argv: list[str] | None = None) -> int:
                   "better), with a 95 % paired-bootstrap interval (4000 resamples of the persons). \"no clear",
                   "change\" means the interval holds 0: on 49 real persons a change of a few degrees is noise. The",
                   "interval covers the choice of persons, not the training seed (one run per rung), and treats the",
-                  "street set's person-frames as independent (frames of one clip are not), so there it is optimistic.",
+                  "street set's person-frames as independent (frames of one clip are not), so there it is optimistic;",
+                  "the notes below measure what a second training seed does.",
                   "",
                   "| step | street set body phi MAE change, deg | real persons body phi MAE change, deg |",
                   "|---|---|---|", *rows]
