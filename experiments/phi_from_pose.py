@@ -4,8 +4,8 @@ The pose read-out is pedrec.geometry.body_phi_from_joints (perpendicular to the 
 axis); on the street set's ground-truth joints it is also scored against the exact labels, as a check. Prints one
 JSON line: for the street set (SIM-C01 validation renders, camera frame) and the real development persons
 (crop-relative labels; their 3D joints are taken as they come out of the network, whose axes differ from the
-crop's by at most the ray angle) the MAE, Acc(22.5), Acc(45) and errors > 90 deg of the orientation head and of
-the pose read-out.
+crop's by at most the ray angle) the MAE, Acc(22.5), Acc(45) and errors > 90 deg of the network's orientation head
+("orientation_head": its body phi output) and of the pose read-out ("pose").
 
     python experiments/phi_from_pose.py runs/ladder/f_longer/last.pt --street out/ladder/c01_val [--flip-test]
 """
@@ -48,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
     y = gt.body[ok, 1]
     result: dict = {"checkpoint": str(args.checkpoint), "flip_test": args.flip_test,
                     "street_gt_joints_readout": orientation_scores(body_phi_from_joints(gt.joints_3d[ok]), y, 90.0),
-                    "street": {"head": orientation_scores(sp.body[ok, 1], y, 90.0),
+                    "street": {"orientation_head": orientation_scores(sp.body[ok, 1], y, 90.0),
                                "pose": orientation_scores(body_phi_from_joints(sp.joints_3d[ok]), y, 90.0)}}
 
     labels = read_phi_labels(args.data / "real_persons" / "body_phi_dev.json")
@@ -56,8 +56,8 @@ def main(argv: list[str] | None = None) -> int:
     samples = [real[i] for i in range(len(real)) if real[i].key in labels]
     rp, _ = predict_samples(predictor, samples, args.flip_test, 64, keep_model_phi=True)
     ry = np.array([labels[s.key] for s in samples])
-    head_phi = rp.model_phi[:, 0] if rp.model_phi is not None else rp.body[:, 1]
-    result["real"] = {"persons": len(samples), "head": orientation_scores(head_phi, ry, 90.0),
+    net_phi = rp.model_phi[:, 0] if rp.model_phi is not None else rp.body[:, 1]
+    result["real"] = {"persons": len(samples), "orientation_head": orientation_scores(net_phi, ry, 90.0),
                       "pose": orientation_scores(body_phi_from_joints(rp.joints_3d), ry, 90.0)}
     print(json.dumps(result, default=float))
     return 0
