@@ -11,10 +11,11 @@
 #   f_long  f's recipe at the longer budget LADDER_LONG_EPOCHS x LADDER_EPOCH_SIZE (default 14 x 4096 samples)
 #   f_longer  f_long's weights trained LADDER_LONGER_EPOCHS more epochs (default 12; a warm restart of the schedule)
 #   f_longest  f_longer's weights trained LADDER_LONGEST_EPOCHS more epochs (default 20)
+#   f_leg4  f_longest's weights trained LADDER_LEG4_EPOCHS more epochs (default 30)
 # Each rung is scored on the real persons (pedrec sim2real: body phi against the development labels, 2D OKS AP) and
 # on a SIM-C01-style street set in the realistic look. Writes docs/results.md + results.json + the ladder plot.
 # Every step resumes: run it again after an interruption.
-#   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: a b c d e f f_long f_longer f_longest)
+#   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: a b c d e f f_long f_longer f_longest f_leg4)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=experiments/common.sh
@@ -31,6 +32,7 @@ LADDER_EPOCH_SIZE=${LADDER_EPOCH_SIZE:-4096}
 LADDER_LONG_EPOCHS=${LADDER_LONG_EPOCHS:-14}
 LADDER_LONGER_EPOCHS=${LADDER_LONGER_EPOCHS:-12}
 LADDER_LONGEST_EPOCHS=${LADDER_LONGEST_EPOCHS:-20}
+LADDER_LEG4_EPOCHS=${LADDER_LEG4_EPOCHS:-30}
 
 # The old look: no photos, no buildings, the old props, fixed light, and of the camera effects only what the old
 # sensor had (read noise, defocus, exposure; the shard's JPEG quality as before).
@@ -97,7 +99,7 @@ set_recipe() {  # RECIPE=(the training settings of a rung)
   case $1 in
     a|b|c|d) RECIPE=(--set "data.train=$(train_sets "$1" "")") ;;
     e) RECIPE=(--set "data.train=$(train_sets d "")" --set augment.photometric.prob=0.8) ;;
-    f|f_long|f_longer|f_longest) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
+    f|f_long|f_longer|f_longest|f_leg4) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
          --set augment.photometric.prob=0.8) ;;
   esac
 }
@@ -112,16 +114,17 @@ score() {  # score RUN: the real persons and the street set
 
 RUNS=${RUNS:-runs/ladder}
 RUNGS=("$@")
-[ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f f_long f_longer f_longest)
+[ ${#RUNGS[@]} -eq 0 ] && RUNGS=(a b c d e f f_long f_longer f_longest f_leg4)
 render_val
 for rung in "${RUNGS[@]}"; do
   look=$rung
   epochs=$LADDER_EPOCHS
   rung_args=()
-  case $rung in e|f|f_long|f_longer|f_longest) look=d ;; esac
+  case $rung in e|f|f_long|f_longer|f_longest|f_leg4) look=d ;; esac
   [ "$rung" = f_long ] && epochs=$LADDER_LONG_EPOCHS
   [ "$rung" = f_longer ] && epochs=$LADDER_LONGER_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_long/last.pt")
   [ "$rung" = f_longest ] && epochs=$LADDER_LONGEST_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longer/last.pt")
+  [ "$rung" = f_leg4 ] && epochs=$LADDER_LEG4_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longest/last.pt")
   render_look "$look"
   run=$RUNS/$rung
   set_recipe "$rung"

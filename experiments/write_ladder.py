@@ -33,6 +33,7 @@ RUNGS: dict[str, str] = {
     "f_long": "f's recipe, longer training budget",
     "f_longer": "f_long's weights trained further (a warm restart)",
     "f_longest": "f_longer's weights trained further again",
+    "f_leg4": "f_longest's weights trained further (a fourth leg)",
 }
 #: The paper's SIM-trained model on real photographs (MEBOW val) and on SIM-C01 (body phi).
 PAPER_REAL = {"acc22_5": 0.802, "acc45": 0.947, "mae": 16.1}
@@ -252,7 +253,8 @@ def main(argv: list[str] | None = None) -> int:
         "configs/sim2real_ladder_cpu.yaml) from **random initialisation** (nothing can be downloaded on this machine,",
         "so no ImageNet or COCO weights), on the same rendered SIM-Circle + SIM-ROM person-frames, for the same number",
         "of training samples; each rung adds one thing to the one below (f_long: f's recipe, trained longer; f_longer:",
-        "f_long's weights trained further, and f_longest f_longer's; their training column counts the whole chain).",
+        "f_long's weights trained further, f_longest f_longer's and f_leg4 f_longest's; their training column counts",
+        "the whole chain).",
         "Real photographs: the 49 persons of the",
         "development half of ../shared/data/real_persons (body phi labelled by eye, about +-20 deg, crop-relative);",
         "they are never trained on and only choose between finished runs. Street set: a SIM-C01-style validation set",
