@@ -12,10 +12,13 @@
 #   f_longer  f_long's weights trained LADDER_LONGER_EPOCHS more epochs (default 12; a warm restart of the schedule)
 #   f_longest  f_longer's weights trained LADDER_LONGEST_EPOCHS more epochs (default 20)
 #   f_leg4  f_longest's weights trained LADDER_LEG4_EPOCHS more epochs (default 30)
+#   f_data2x  f_leg4's leg with twice the rendered person-frames: d's sets plus as many again from new render seeds
+#             (other people, clips and views; the pair to f_leg4: same init, recipe and number of samples)
 # Each rung is scored on the real persons (pedrec sim2real: body phi against the development labels, 2D OKS AP) and
 # on a SIM-C01-style street set in the realistic look. Writes docs/results.md + results.json + the ladder plot.
 # Every step resumes: run it again after an interruption.
 #   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: a b c d e f f_long f_longer f_longest f_leg4)
+#   (f_data2x runs only when named)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=experiments/common.sh
@@ -53,7 +56,7 @@ set_look() {  # LOOK=(the render settings of a rung's look)
     a) LOOK=(--set humanoid.body_model=lofted "${OLD_LOOK[@]}") ;;
     b) LOOK=(--set humanoid.body_model=anny "${OLD_LOOK[@]}") ;;
     c) LOOK=(--set humanoid.body_model=anny "${OLD_LIGHT[@]}") ;;
-    d) LOOK=(--set humanoid.body_model=anny) ;;
+    d|d2) LOOK=(--set humanoid.body_model=anny) ;;
   esac
 }
 
@@ -80,6 +83,11 @@ render_look() {  # the two training sets of a look; the same seeds in every look
   ladder_render "$look" rom 402 "$LADDER_ROM_SHARDS" --set actors.clips="$ROM_CLIPS" "${rom_props[@]}"
 }
 
+render_more() {  # d2: d's look and shard counts from new seeds (other people, clips and views), for f_data2x
+  ladder_render d2 circle 411 "$LADDER_CIRCLE_SHARDS"
+  ladder_render d2 rom 412 "$LADDER_ROM_SHARDS" --set actors.clips="$ROM_CLIPS"
+}
+
 render_val() {  # the street set, in the realistic look, other seeds, bodies, appearances and clips than training
   [ -f "$OUT/c01_val/manifest.json" ] && return 0
   "$BIN/simgen" render --scenario c01 --out "$OUT/c01_val" --seed 200 --set shards="$LADDER_VAL_SHARDS" \
@@ -99,6 +107,12 @@ set_recipe() {  # RECIPE=(the training settings of a rung)
   case $1 in
     a|b|c|d) RECIPE=(--set "data.train=$(train_sets "$1" "")") ;;
     e) RECIPE=(--set "data.train=$(train_sets d "")" --set augment.photometric.prob=0.8) ;;
+    f_data2x) RECIPE=(--set "data.train=[{kind: pedrec, name: sim_circle, path: ../$OUT/d_circle, weight: 0.3},
+         {kind: pedrec, name: sim_circle2, path: ../$OUT/d2_circle, weight: 0.3},
+         {kind: pedrec, name: sim_rom, path: ../$OUT/d_rom, weight: 0.2},
+         {kind: pedrec, name: sim_rom2, path: ../$OUT/d2_rom, weight: 0.2},
+         {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}]"
+         --set augment.photometric.prob=0.8) ;;
     f|f_long|f_longer|f_longest|f_leg4) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
          --set augment.photometric.prob=0.8) ;;
   esac
@@ -120,12 +134,14 @@ for rung in "${RUNGS[@]}"; do
   look=$rung
   epochs=$LADDER_EPOCHS
   rung_args=()
-  case $rung in e|f|f_long|f_longer|f_longest|f_leg4) look=d ;; esac
+  case $rung in e|f|f_long|f_longer|f_longest|f_leg4|f_data2x) look=d ;; esac
   [ "$rung" = f_long ] && epochs=$LADDER_LONG_EPOCHS
   [ "$rung" = f_longer ] && epochs=$LADDER_LONGER_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_long/last.pt")
   [ "$rung" = f_longest ] && epochs=$LADDER_LONGEST_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longer/last.pt")
   [ "$rung" = f_leg4 ] && epochs=$LADDER_LEG4_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longest/last.pt")
+  [ "$rung" = f_data2x ] && epochs=$LADDER_LEG4_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longest/last.pt")
   render_look "$look"
+  [ "$rung" = f_data2x ] && render_more
   run=$RUNS/$rung
   set_recipe "$rung"
   train "$run" --config configs/sim2real_ladder_cpu.yaml --set "out=$run" "${RECIPE[@]}" \

@@ -34,6 +34,7 @@ RUNGS: dict[str, str] = {
     "f_longer": "f_long's weights trained further (a warm restart)",
     "f_longest": "f_longer's weights trained further again",
     "f_leg4": "f_longest's weights trained further (a fourth leg)",
+    "f_data2x": "f_leg4's leg on twice the rendered person-frames",
 }
 #: The paper's SIM-trained model on real photographs (MEBOW val) and on SIM-C01 (body phi).
 PAPER_REAL = {"acc22_5": 0.802, "acc45": 0.947, "mae": 16.1}
