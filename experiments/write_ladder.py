@@ -255,7 +255,7 @@ def main(argv: list[str] | None = None) -> int:
         "so no ImageNet or COCO weights), on the same rendered SIM-Circle + SIM-ROM person-frames, for the same number",
         "of training samples; each rung adds one thing to the one below (f_long: f's recipe, trained longer; f_longer:",
         "f_long's weights trained further, f_longest f_longer's and f_leg4 f_longest's; their training column counts",
-        "the whole chain).",
+        "the whole chain; f_data2x is f_leg4's leg on twice the person-frames, the second half from new render seeds).",
         "Real photographs: the 49 persons of the",
         "development half of ../shared/data/real_persons (body phi labelled by eye, about +-20 deg, crop-relative);",
         "they are never trained on and only choose between finished runs. Street set: a SIM-C01-style validation set",
