@@ -102,6 +102,8 @@ train_sets() {  # the data.train list of a rung, as YAML flow
 }
 
 COCO_MINI="$SHARED/coco_train_mini/person_keypoints_train_mini.json"
+# The 116 real COCO persons of rungs f and up, as a data.train entry.
+COCO_SET="{kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}"
 RECIPE=()
 set_recipe() {  # RECIPE=(the training settings of a rung)
   case $1 in
@@ -111,9 +113,9 @@ set_recipe() {  # RECIPE=(the training settings of a rung)
          {kind: pedrec, name: sim_circle2, path: ../$OUT/d2_circle, weight: 0.3},
          {kind: pedrec, name: sim_rom, path: ../$OUT/d_rom, weight: 0.2},
          {kind: pedrec, name: sim_rom2, path: ../$OUT/d2_rom, weight: 0.2},
-         {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}]"
+         $COCO_SET]"
          --set augment.photometric.prob=0.8) ;;
-    f|f_long|f_longer|f_longest|f_leg4) RECIPE=(--set "data.train=$(train_sets d ", {kind: coco, name: coco_train_mini, path: ../$COCO_MINI, images: ../$SHARED/coco_train_mini/images, weight: 0.15}")"
+    f|f_long|f_longer|f_longest|f_leg4) RECIPE=(--set "data.train=$(train_sets d ", $COCO_SET")"
          --set augment.photometric.prob=0.8) ;;
   esac
 }
