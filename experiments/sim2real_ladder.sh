@@ -140,8 +140,9 @@ for rung in "${RUNGS[@]}"; do
   [ "$rung" = f_long ] && epochs=$LADDER_LONG_EPOCHS
   [ "$rung" = f_longer ] && epochs=$LADDER_LONGER_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_long/last.pt")
   [ "$rung" = f_longest ] && epochs=$LADDER_LONGEST_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longer/last.pt")
-  [ "$rung" = f_leg4 ] && epochs=$LADDER_LEG4_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longest/last.pt")
-  [ "$rung" = f_data2x ] && epochs=$LADDER_LEG4_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longest/last.pt")
+  case $rung in  # f_data2x is f_leg4's leg on more data
+    f_leg4|f_data2x) epochs=$LADDER_LEG4_EPOCHS && rung_args=(--set "init_checkpoint=../$RUNS/f_longest/last.pt") ;;
+  esac
   render_look "$look"
   [ "$rung" = f_data2x ] && render_more
   run=$RUNS/$rung
