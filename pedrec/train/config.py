@@ -202,6 +202,9 @@ class TrainConfig:
     channels_last: bool | Literal["auto"] = "auto"
     threads: int = field(default=0, metadata={"min": 0})  # torch intra-op threads; 0 = leave torch's default
     init_checkpoint: str = ""  # start from these weights (e.g. the previous stage's last.pt)
+    # also start the loss's learnt task weights (uncertainty sigmas) from init_checkpoint, a training checkpoint;
+    # off: they start afresh at 1, as in the paper's stages
+    init_loss_weights: bool = False
     tensorboard: bool = True
     keep_epoch_checkpoints: bool = False
     log_every: int = field(default=50, metadata={"min": 1})
@@ -221,6 +224,8 @@ class TrainConfig:
             for n in st.datasets:
                 if n not in names:
                     raise ValueError(f"stages[{i}].datasets: no data.train source named {n!r} (have {names})")
+        if self.init_loss_weights and not self.init_checkpoint:
+            raise ValueError("init_loss_weights: needs init_checkpoint (the training checkpoint to take them from)")
         if self.device not in ("auto", "cpu", "cuda") and not self.device.startswith("cuda:"):
             raise ValueError(f"device: expected auto, cpu, cuda or cuda:N, got {self.device!r}")
 

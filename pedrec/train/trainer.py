@@ -109,6 +109,8 @@ class Trainer:
             data = model_checkpoint.read(cfg.init_checkpoint)
             model_checkpoint.load_weights(self.model, data["model_state"], cfg.init_checkpoint, data["model_config"])
         self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
+        if cfg.init_loss_weights:
+            self._init_loss_weights(cfg.init_checkpoint, data)
         mf = torch.channels_last if self.channels_last else torch.contiguous_format
         self.model.to(self.device, memory_format=mf)
         self.loss.to(self.device)
@@ -189,6 +191,18 @@ class Trainer:
         return choice
 
     # --- state ------------------------------------------------------------------------------------
+    def _init_loss_weights(self, path: str, data: dict) -> None:
+        """Load the loss's learnt sigmas from a training checkpoint (``init_loss_weights``)."""
+        state = (data.get("extra") or {}).get("loss")
+        if not state:
+            raise InputError(f"{path}: init_loss_weights needs a training checkpoint (last.pt) holding the loss's "
+                             "learnt weights; this file has none (a weights-only model file?)")
+        try:
+            self.loss.load_state_dict(state)
+        except RuntimeError as e:
+            raise InputError(f"{path}: the loss weights do not fit this loss: {e}") from None
+        self.log(f"loss task weights from {path}: " + ", ".join(f"{t} {s:.3g}" for t, s in self.loss.sigmas.items()))
+
     def _resume(self) -> None:
         path = self.out / "last.pt"
         data = read_train_state(path)
@@ -412,6 +426,7 @@ class Trainer:
             "batch size (per process)": cfg.data.batch_size, "samples per epoch": len(td.sampler) * self.dist.world,
             "steps per epoch": self.steps_per_epoch, "seed": cfg.seed, "weight decay": cfg.optim.weight_decay,
             "backbone BN frozen while frozen": cfg.optim.freeze_bn, "init checkpoint": cfg.init_checkpoint or "-",
+            "init loss weights": "yes" if cfg.init_loss_weights else "no",
         }
         text = render_protocol(name=cfg.name, run_info=info, train_sets=train_sets, val_sets=val_sets,
                                plans=self.plans, history=self.history)

@@ -84,3 +84,30 @@ def test_cli_train_with_set_and_stage_tasks(tiny_dataset, tmp_path):
     assert set(row["train"]) >= {"joints_2d", "total"}
     assert not {"joints_3d", "visibility", "orientation"} & set(row["train"])  # masked out by the stage
     assert pedrec_main(["train", "--config", str(path), "--out", str(tmp_path / "x")]) == 1  # missing dataset
+
+
+def test_init_loss_weights_carries_the_learnt_sigmas_across_a_warm_restart(tiny_config, tmp_path):
+    import pytest
+
+    from pedrec.errors import InputError
+    from pedrec.train.config import ConfigError
+    from pedrec.train.trainer import Trainer
+
+    quiet = lambda *_: None  # noqa: E731
+    train(tiny_config(data={"val": []}), tmp_path / "a", log=quiet)
+    learnt = _state(tmp_path / "a" / "last.pt")["extra"]["loss"]["log_sigma"]
+    assert learnt.abs().max() > 0  # training moved them away from the fresh start (log sigma 0)
+    init = str(tmp_path / "a" / "last.pt")
+    carried = Trainer(tiny_config(data={"val": []}, init_checkpoint=init, init_loss_weights=True), tmp_path / "b",
+                      log=quiet)
+    assert torch.equal(carried.loss.log_sigma.detach(), learnt)
+    fresh = Trainer(tiny_config(data={"val": []}, init_checkpoint=init), tmp_path / "c", log=quiet)
+    assert torch.equal(fresh.loss.log_sigma.detach(), torch.zeros_like(learnt))  # the default: weights only
+    # a weights-only model file has no loss to take them from
+    model, _ = model_checkpoint.load(init)
+    weights_only = model_checkpoint.save(tmp_path / "weights.pt", model, model.config, {})
+    with pytest.raises(InputError, match=r"weights\.pt: init_loss_weights needs a training checkpoint"):
+        Trainer(tiny_config(data={"val": []}, init_checkpoint=str(weights_only), init_loss_weights=True),
+                tmp_path / "d", log=quiet)
+    with pytest.raises((ConfigError, ValueError), match="init_loss_weights: needs init_checkpoint"):
+        tiny_config(init_loss_weights=True)
