@@ -109,7 +109,7 @@ class Trainer:
             data = model_checkpoint.read(cfg.init_checkpoint)
             model_checkpoint.load_weights(self.model, data["model_state"], cfg.init_checkpoint, data["model_config"])
         self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
-        if cfg.init_loss_weights:
+        if cfg.init_checkpoint and cfg.init_loss_weights:
             self._init_loss_weights(cfg.init_checkpoint, data)
         mf = torch.channels_last if self.channels_last else torch.contiguous_format
         self.model.to(self.device, memory_format=mf)

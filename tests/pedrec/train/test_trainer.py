@@ -1,11 +1,13 @@
 import json
 
+import pytest
 import torch
 
 from pedrec.cli import main as pedrec_main
+from pedrec.errors import InputError
 from pedrec.nn import checkpoint as model_checkpoint
 from pedrec.train.checkpoint import read_train_state
-from pedrec.train.trainer import train
+from pedrec.train.trainer import Trainer, train
 
 STAGES = [{"name": "s", "frozen_epochs": 1, "unfrozen_epochs": 2, "lr": 2e-3, "backbone_lr": 1e-3,
            "unfrozen_lr": 2e-3}]
@@ -87,12 +89,6 @@ def test_cli_train_with_set_and_stage_tasks(tiny_dataset, tmp_path):
 
 
 def test_init_loss_weights_carries_the_learnt_sigmas_across_a_warm_restart(tiny_config, tmp_path):
-    import pytest
-
-    from pedrec.errors import InputError
-    from pedrec.train.config import ConfigError
-    from pedrec.train.trainer import Trainer
-
     quiet = lambda *_: None  # noqa: E731
     train(tiny_config(data={"val": []}), tmp_path / "a", log=quiet)
     learnt = _state(tmp_path / "a" / "last.pt")["extra"]["loss"]["log_sigma"]
@@ -109,5 +105,6 @@ def test_init_loss_weights_carries_the_learnt_sigmas_across_a_warm_restart(tiny_
     with pytest.raises(InputError, match=r"weights\.pt: init_loss_weights needs a training checkpoint"):
         Trainer(tiny_config(data={"val": []}, init_checkpoint=str(weights_only), init_loss_weights=True),
                 tmp_path / "d", log=quiet)
-    with pytest.raises((ConfigError, ValueError), match="init_loss_weights: needs init_checkpoint"):
+    assert not (tmp_path / "d").exists()  # refused before the run folder is made
+    with pytest.raises(ValueError, match="init_loss_weights: needs init_checkpoint"):
         tiny_config(init_loss_weights=True)
