@@ -105,12 +105,12 @@ class Trainer:
         torch.manual_seed(cfg.seed)  # identical initial weights on every rank
         self.model_config = cfg.model.model_config()
         self.model = build_model(self.model_config)
+        self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
         if cfg.init_checkpoint:
             data = model_checkpoint.read(cfg.init_checkpoint)
             model_checkpoint.load_weights(self.model, data["model_state"], cfg.init_checkpoint, data["model_config"])
-        self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
-        if cfg.init_checkpoint and cfg.init_loss_weights:
-            self._init_loss_weights(cfg.init_checkpoint, data)
+            if cfg.init_loss_weights:
+                self._init_loss_weights(cfg.init_checkpoint, data["extra"])
         mf = torch.channels_last if self.channels_last else torch.contiguous_format
         self.model.to(self.device, memory_format=mf)
         self.loss.to(self.device)
@@ -191,9 +191,9 @@ class Trainer:
         return choice
 
     # --- state ------------------------------------------------------------------------------------
-    def _init_loss_weights(self, path: str, data: dict) -> None:
-        """Load the loss's learnt sigmas from a training checkpoint (``init_loss_weights``)."""
-        state = (data.get("extra") or {}).get("loss")
+    def _init_loss_weights(self, path: str, extra: dict) -> None:
+        """Load the loss's learnt sigmas from a training checkpoint's ``extra`` (``init_loss_weights``)."""
+        state = extra.get("loss")
         if not state:
             raise InputError(f"{path}: init_loss_weights needs a training checkpoint (last.pt) holding the loss's "
                              "learnt weights; this file has none (a weights-only model file?)")
