@@ -178,18 +178,15 @@ def from_dict(data: Mapping, schema: type[T], source: str = "<config>", prefix: 
         kwargs[name] = value
     try:
         obj = schema(**kwargs)
-    except (TypeError, ValueError) as exc:
-        raise ConfigError(source, prefix, str(exc)) from None
-    check = getattr(obj, "validate", None)
-    if callable(check):
-        try:
+        check = getattr(obj, "validate", None)
+        if callable(check):
             check()
-        except ValueError as exc:
-            # validate() may name the field as "field: message"; report it at its dotted path
-            name, sep, rest = str(exc).partition(": ")
-            if sep and name in fields:
-                raise ConfigError(source, _join(prefix, name), rest) from None
-            raise ConfigError(source, prefix, str(exc)) from None
+    except (TypeError, ValueError) as exc:
+        # the constructor or validate() may name the field as "field: message"; report it at its dotted path
+        name, sep, rest = str(exc).partition(": ")
+        if sep and name in fields:
+            raise ConfigError(source, _join(prefix, name), rest) from None
+        raise ConfigError(source, prefix, str(exc)) from None
     return obj
 
 

@@ -200,6 +200,47 @@ def from_h36m32(joints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return out, mask
 
 
+#: BlazePose's 33 body landmarks (MediaPipe Pose order), by name.
+BLAZEPOSE33: tuple[str, ...] = (
+    "nose", "left_eye_inner", "left_eye", "left_eye_outer", "right_eye_inner", "right_eye", "right_eye_outer",
+    "left_ear", "right_ear", "mouth_left", "mouth_right", "left_shoulder", "right_shoulder", "left_elbow",
+    "right_elbow", "left_wrist", "right_wrist", "left_pinky", "right_pinky", "left_index", "right_index",
+    "left_thumb", "right_thumb", "left_hip", "right_hip", "left_knee", "right_knee", "left_ankle", "right_ankle",
+    "left_heel", "right_heel", "left_foot_index", "right_foot_index",
+)
+
+#: PedRec joint -> the BlazePose landmarks whose mean stands in for it. COCO-17 joints have a landmark of their own;
+#: the hip centre, neck and spine centre are means of hips and shoulders; the foot and hand ends are the foot
+#: index and index finger. The head joints have no counterpart: head_lower is the mouth's centre, head_upper the
+#: eyes' centre mirrored about the mouth's (the crown, roughly): an approximation, good for drawing and as a prior.
+PEDREC_FROM_BLAZEPOSE33: dict[str, tuple[tuple[str, float], ...]] = {
+    **{name: ((name, 1.0),) for name in JOINT_NAMES[:17]},
+    "hip_center": (("left_hip", 0.5), ("right_hip", 0.5)),
+    "spine_center": (("left_hip", 0.25), ("right_hip", 0.25), ("left_shoulder", 0.25), ("right_shoulder", 0.25)),
+    "neck": (("left_shoulder", 0.5), ("right_shoulder", 0.5)),
+    "head_lower": (("mouth_left", 0.5), ("mouth_right", 0.5)),
+    "head_upper": (("left_eye", 1.0), ("right_eye", 1.0), ("mouth_left", -0.5), ("mouth_right", -0.5)),
+    "left_foot_end": (("left_foot_index", 1.0),),
+    "right_foot_end": (("right_foot_index", 1.0),),
+    "left_hand_end": (("left_index", 1.0),),
+    "right_hand_end": (("right_index", 1.0),),
+}
+
+
+def blazepose33_matrix() -> np.ndarray:
+    """(26, 33) weights: PedRec joints = matrix @ BlazePose landmarks (rows sum to 1)."""
+    m = np.zeros((NUM_JOINTS, len(BLAZEPOSE33)))
+    for name, terms in PEDREC_FROM_BLAZEPOSE33.items():
+        for landmark, weight in terms:
+            m[JOINT_INDEX[name], BLAZEPOSE33.index(landmark)] += weight
+    return m
+
+
+def from_blazepose33(landmarks: np.ndarray) -> np.ndarray:
+    """BlazePose landmarks (..., 33, C) -> PedRec joints (..., 26, C) (:data:`PEDREC_FROM_BLAZEPOSE33`)."""
+    return np.einsum("jl,...lc->...jc", blazepose33_matrix(), np.asarray(landmarks, dtype=np.float64))
+
+
 def to_h36m17(joints: np.ndarray) -> np.ndarray:
     """PedRec joints (..., 26, C) -> the 17 H36M evaluation joints (..., 17, C)."""
     return np.asarray(joints)[..., list(H36M17_TO_PEDREC), :]

@@ -21,12 +21,29 @@ class DeconvBlock(nn.Sequential):
         )
 
 
-class Pose2DHead(nn.Module):
-    """Third deconv block, 1x1 conv to one heatmap per joint, 2D soft-argmax."""
+class ConvBlock(nn.Sequential):
+    """Conv2d(k=3, s=1, p=1, no bias) -> BN -> ReLU: keeps the spatial size (heads on a stride-4 backbone)."""
 
-    def __init__(self, channels: int, num_joints: int = NUM_JOINTS) -> None:
+    def __init__(self, in_channels: int, out_channels: int) -> None:
+        super().__init__(
+            nn.Conv2d(in_channels, out_channels, kernel_size=3, padding=1, bias=False),
+            nn.BatchNorm2d(out_channels),
+            nn.ReLU(inplace=True),
+        )
+
+
+def head_block(in_channels: int, channels: int, upsample: bool) -> nn.Sequential:
+    """A head's own block: a deconv (x2) on a trunk above stride 4, a 3x3 conv on one at stride 4."""
+    return DeconvBlock(in_channels, channels) if upsample else ConvBlock(in_channels, channels)
+
+
+class Pose2DHead(nn.Module):
+    """Its own block (third deconv), 1x1 conv to one heatmap per joint, 2D soft-argmax."""
+
+    def __init__(self, channels: int, num_joints: int = NUM_JOINTS, in_channels: int | None = None,
+                 upsample: bool = True) -> None:
         super().__init__()
-        self.deconv = DeconvBlock(channels, channels)
+        self.deconv = head_block(in_channels or channels, channels, upsample)
         self.heatmap = nn.Conv2d(channels, num_joints, kernel_size=1)
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -37,15 +54,16 @@ class Pose2DHead(nn.Module):
 
 
 class Pose3DHead(nn.Module):
-    """Third deconv block, 1x1 convs to a heatmap and a depth map per joint.
+    """Its own block (third deconv), 1x1 convs to a heatmap and a depth map per joint.
 
     x, y: 2D soft-argmax of the heatmap with y flipped to point up (y = 1 - v); z: the heatmap's softmax
     weights applied to the sigmoid of the depth map. All three in [0, 1] (see :mod:`pedrec.codecs`).
     """
 
-    def __init__(self, channels: int, num_joints: int = NUM_JOINTS) -> None:
+    def __init__(self, channels: int, num_joints: int = NUM_JOINTS, in_channels: int | None = None,
+                 upsample: bool = True) -> None:
         super().__init__()
-        self.deconv = DeconvBlock(channels, channels)
+        self.deconv = head_block(in_channels or channels, channels, upsample)
         self.heatmap = nn.Conv2d(channels, num_joints, kernel_size=1)
         self.depth = nn.Conv2d(channels, num_joints, kernel_size=1)
 

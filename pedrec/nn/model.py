@@ -10,10 +10,9 @@ from torch import nn
 from pedrec.nn.backbones import build_backbone
 from pedrec.nn.config import ModelConfig
 from pedrec.nn.heads import DeconvBlock, OrientationHead, Pose2DHead, Pose3DHead, VisibilityHead
+from pedrec.nn.pretrained import load_pretrained
 from pedrec.nn.softargmax import circular_expectation, linear_expectation
 from pedrec.skeleton import NUM_JOINTS
-
-#: ImageNet normalisation expected on the input crop (RGB in [0, 1], then (x - mean) / std).
 
 
 class PedRecOutput(NamedTuple):
@@ -36,8 +35,18 @@ class PedRecOutput(NamedTuple):
     head_phi_logits: torch.Tensor
 
 
+def upsamplings(out_stride: int) -> int:
+    """Deconvolutions (x2 each) from a backbone's stride to the heads' stride 4."""
+    n = max(int(out_stride).bit_length() - 1 - 2, 0)
+    if out_stride != 4 << n:
+        raise ValueError(f"backbone stride must be 4 times a power of 2, got {out_stride}")
+    return n
+
+
 class PedRecNet(nn.Module):
-    """backbone -> 2 shared deconvs -> separate 2D / 3D deconv heads; visibility and orientation heads.
+    """backbone -> shared deconvs -> separate 2D / 3D heads, each with its own last block; visibility and
+    orientation heads. With a stride-32 backbone (the paper): 2 shared deconvs and one per head; with a stride-4
+    one (BlazePose's decoder): none shared and a 3x3 conv block per head.
 
     Gradient semantics: the visibility head sees detached heatmap logits and the orientation head detached 3D
     joints, so neither trains the pose path through those inputs; the orientation head's pooled visual
@@ -50,12 +59,15 @@ class PedRecNet(nn.Module):
         cfg = self.config
         self.backbone = build_backbone(cfg.backbone)
         c = cfg.deconv_channels
-        self.deconv_shared = nn.Sequential(DeconvBlock(self.backbone.out_channels, c), DeconvBlock(c, c))
-        self.head_2d = Pose2DHead(c, NUM_JOINTS)
-        self.head_3d = Pose3DHead(c, NUM_JOINTS)
+        n_up = upsamplings(self.backbone.out_stride)
+        shared = [DeconvBlock(self.backbone.out_channels if i == 0 else c, c) for i in range(n_up - 1)]
+        self.deconv_shared = nn.Sequential(*shared)
+        head_in = c if shared else self.backbone.out_channels
+        self.head_2d = Pose2DHead(c, NUM_JOINTS, in_channels=head_in, upsample=n_up > 0)
+        self.head_3d = Pose3DHead(c, NUM_JOINTS, in_channels=head_in, upsample=n_up > 0)
         self.heatmap_size = (cfg.input_height // 4, cfg.input_width // 4)
         self.head_visibility = VisibilityHead(2 * NUM_JOINTS, self.heatmap_size, NUM_JOINTS)
-        self.head_orientation = OrientationHead(self.backbone.out_channels, NUM_JOINTS)
+        self.head_orientation = OrientationHead(self.backbone.embedding_dim, NUM_JOINTS)
         self._readout = circular_expectation if cfg.orientation_readout == "circular" else linear_expectation
 
     def forward(self, images: torch.Tensor) -> PedRecOutput:
@@ -63,13 +75,12 @@ class PedRecNet(nn.Module):
         h, w = self.config.input_size
         if not torch.jit.is_tracing() and (images.dim() != 4 or tuple(images.shape[1:]) != (3, h, w)):
             raise ValueError(f"PedRecNet expects (B, 3, {h}, {w}) input, got {tuple(images.shape)}")
-        features = self.backbone(images)
+        features, embedding = self.backbone.forward_features(images)
         shared = self.deconv_shared(features)
         joints_2d, logits_2d = self.head_2d(shared)
         joints_3d, logits_3d = self.head_3d(shared)
         vis_logits = self.head_visibility(torch.cat([logits_2d, logits_3d], dim=1).detach()).float()
-        pooled = features.mean(dim=(2, 3))
-        bt, bp, ht, hp = (t.float() for t in self.head_orientation(pooled, joints_3d.detach()))
+        bt, bp, ht, hp = (t.float() for t in self.head_orientation(embedding, joints_3d.detach()))
         orientation = torch.stack(
             [
                 torch.stack([linear_expectation(bt), self._readout(bp)], dim=-1),
@@ -91,11 +102,10 @@ class PedRecNet(nn.Module):
 
 
 def build_model(config: ModelConfig | None = None, load_pretrained_weights: bool = True) -> PedRecNet:
-    """Build a PedRecNet; loads ``config.pretrained`` (a local file) when set and asked to."""
+    """Build a PedRecNet; loads ``config.pretrained`` (a prior of the backbone or a local file) when set and asked
+    to."""
     model = PedRecNet(config)
     if load_pretrained_weights and model.config.pretrained:
-        from pedrec.nn.pretrained import load_pretrained
-
         report = load_pretrained(model, model.config.pretrained)
         print(report.summary())
     return model

@@ -1,24 +1,26 @@
-"""Load pretrained weights: a local file (a torchvision ImageNet ResNet state dict or a Simple-Baselines
-pose_resnet checkpoint) or ``imagenet``, torchvision's ImageNet weights of the configured backbone.
+"""``model.pretrained``: a prior of the backbone by name, or a local weights file.
 
-``imagenet`` goes through torchvision's weights API: the file is read from torch's hub cache
-(``$TORCH_HOME/hub/checkpoints/<file name of the weights' URL>``) when it is there, and downloaded into it when a
-network is (with torchvision's hash check). Every file is read with ``torch.load(weights_only=True)``. Loading is
-by name and shape; a report lists what matched."""
+- A prior name (``imagenet``, ``blazepose``: see each backbone's ``priors`` in :mod:`pedrec.nn.backbones`) is
+  resolved to its local file (a wheel's, torch's hub cache's) and loaded strictly: every backbone tensor must
+  come from the file, else an InputError naming the file. A prior of another backbone is a ValueError naming
+  the priors this one has.
+- A path: a torchvision ImageNet ResNet state dict or a Simple-Baselines pose_resnet checkpoint, loaded by name
+  and shape (Simple-Baselines' deconvolutions fill the trunk and both pose heads); a report lists what matched.
+
+Every torch file is read with ``torch.load(weights_only=True)`` (:mod:`pedrec.nn.torchfile`).
+"""
 
 from __future__ import annotations
 
-import os
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
-from urllib.parse import urlparse
 
 import torch
 from torch import nn
-from torch.hub import HASH_REGEX
 
 from pedrec.errors import InputError
+from pedrec.nn.backbones import BACKBONES, backbone_spec
+from pedrec.nn.backbones.base import LoadReport, Prior
+from pedrec.nn.torchfile import read_state_dict
 
 _BACKBONE_PREFIXES = ("conv1.", "bn1.", "layer1.", "layer2.", "layer3.", "layer4.")
 # Simple-Baselines deconv_layers: (ConvT, BN, ReLU) x 3 -> our two shared blocks and both heads' third block.
@@ -32,90 +34,30 @@ _SIMPLE_BASELINES_DECONV = {
 }
 
 
-@dataclass
-class LoadReport:
-    """What a pretrained file filled in. Keys are the model's names (matched, missing) or the file's."""
-
-    path: str
-    matched: list[str] = field(default_factory=list)
-    missing: list[str] = field(default_factory=list)  # backbone / deconv keys of the model not in the file
-    unexpected: list[str] = field(default_factory=list)  # file keys with no place in the model
-    shape_mismatch: list[str] = field(default_factory=list)  # "file_key -> model_key: file shape vs model shape"
-
-    def summary(self, max_keys: int = 12) -> str:
-        def listing(keys: list[str]) -> str:
-            more = f" ... (+{len(keys) - max_keys} more)" if len(keys) > max_keys else ""
-            return ", ".join(keys[:max_keys]) + more
-
-        lines = [f"pretrained weights from {self.path}: {len(self.matched)} tensors matched"]
-        lines.append(f"  missing ({len(self.missing)}): {listing(self.missing)}")
-        lines.append(f"  unexpected ({len(self.unexpected)}): {listing(self.unexpected)}")
-        if self.shape_mismatch:
-            lines.append(f"  shape mismatch ({len(self.shape_mismatch)}): {listing(self.shape_mismatch)}")
-        return "\n".join(lines)
+def prior_names() -> set[str]:
+    """Every prior name of any registered backbone."""
+    return {name for spec in BACKBONES.values() for name in spec.priors}
 
 
-def read_state_dict(path: str | Path) -> dict[str, torch.Tensor]:
-    """Read a state dict with ``torch.load(weights_only=True)``; unwraps {"state_dict": ...} and "module."."""
-    from pedrec.nn.checkpoint import torch_load
-
-    path = Path(path)
-    data = torch_load(path, what="pretrained weights")
-    for key in ("state_dict", "model_state", "model"):
-        if isinstance(data, dict) and isinstance(data.get(key), dict):
-            data = data[key]
-            break
-    if not isinstance(data, dict) or not all(isinstance(v, torch.Tensor) for v in data.values()):
-        raise InputError(f"{path}: not a state dict (a mapping of names to tensors)", path=path)
-    out: dict[str, torch.Tensor] = {}
-    for k, v in data.items():
-        out[k[len("module.") :] if k.startswith("module.") else k] = v
-    return out
+def find_prior(spec: str, backbone: str) -> Prior | None:
+    """The prior `spec` names for `backbone`; None when `spec` is no prior name (a path); ValueError when it is the
+    name of another backbone's prior."""
+    priors = backbone_spec(backbone).priors
+    if spec in priors:
+        return priors[spec]
+    if spec in prior_names():
+        have = ", ".join(sorted(priors)) or "none"
+        owners = sorted(name for name, s in BACKBONES.items() if spec in s.priors)
+        raise ValueError(f"model.pretrained: {spec!r} is a prior of {', '.join(owners)}, not of backbone "
+                         f"{backbone!r} (its priors: {have})")
+    return None
 
 
-#: The keyword of ``model.pretrained`` that means torchvision's ImageNet weights of the backbone.
-IMAGENET = "imagenet"
-
-
-def imagenet_weights(backbone: str) -> Any:
-    """torchvision's default ImageNet weights enum member of a backbone name (e.g. ResNet18_Weights.IMAGENET1K_V1)."""
-    from torchvision.models import get_model_weights
-
-    try:
-        return get_model_weights(backbone).DEFAULT
-    except (ValueError, KeyError, AttributeError):
-        raise ValueError(f"model.pretrained: imagenet: torchvision has no ImageNet weights for {backbone!r}") from None
-
-
-def hub_cache_path(url: str) -> Path:
-    """Where torch's hub keeps the file of a weights URL (what torchvision's weights API downloads to)."""
-    return Path(torch.hub.get_dir()) / "checkpoints" / os.path.basename(urlparse(url).path)
-
-
-def resolve_pretrained(spec: str, backbone: str, download: bool = True) -> Path:
-    """The local file of ``model.pretrained``: a path as given, or for ``imagenet`` the hub cache file of the
-    backbone's torchvision weights, downloaded there first when missing and `download` allows (a network is needed
-    once). Raises FileNotFoundError naming the path when the file is not there and cannot be fetched."""
-    if spec != IMAGENET:
-        return Path(spec)
-    weights = imagenet_weights(backbone)
-    path = hub_cache_path(weights.url)
-    if path.is_file():
-        return path
-    if not download:
-        raise FileNotFoundError(f"model.pretrained: imagenet: {path} is not there (torch's hub cache)")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        hash_prefix = HASH_REGEX.search(path.name)
-        torch.hub.download_url_to_file(weights.url, str(path), hash_prefix.group(1) if hash_prefix else None,
-                                       progress=True)
-    except Exception as exc:  # offline, proxy, disk full, hash mismatch: one line naming where the file goes
-        raise FileNotFoundError(
-            f"model.pretrained: imagenet: {path} is not in torch's hub cache and could not be downloaded from "
-            f"{weights.url} ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}); put the file "
-            "there or give a local path"
-        ) from None
-    return path
+def resolve_pretrained(spec: str, backbone: str) -> Path:
+    """The local file of ``model.pretrained``: a prior's file (its own locate: a wheel, the hub cache) or the path
+    as given."""
+    prior = find_prior(spec, backbone)
+    return prior.locate() if prior is not None else Path(spec)
 
 
 def _targets(key: str) -> tuple[str, ...]:
@@ -129,14 +71,7 @@ def _targets(key: str) -> tuple[str, ...]:
     return ()
 
 
-def load_pretrained(model: nn.Module, path: str | Path, backbone: str | None = None) -> LoadReport:
-    """Copy matching backbone (and Simple-Baselines deconv) tensors from ``path`` into ``model``.
-
-    ``path`` may be ``imagenet`` (:func:`resolve_pretrained`), which needs the ``backbone`` name (default: the
-    model's ``config.backbone``)."""
-    if str(path) == IMAGENET:
-        backbone = backbone or model.config.backbone  # type: ignore[attr-defined]
-        path = resolve_pretrained(IMAGENET, backbone)
+def _load_file(model: nn.Module, path: Path) -> LoadReport:
     source = read_state_dict(path)
     own = model.state_dict()
     report = LoadReport(str(path))
@@ -156,6 +91,28 @@ def load_pretrained(model: nn.Module, path: str | Path, backbone: str | None = N
     loadable = [k for k in own if k.startswith("backbone.") or _is_deconv_key(k)]
     report.missing = [k for k in loadable if k not in update]
     return report
+
+
+def load_prior(model: nn.Module, prior: Prior) -> LoadReport:
+    """Fill ``model.backbone`` from a prior; InputError naming the file unless every backbone tensor matched."""
+    path = prior.locate()
+    report = prior.load(model.backbone, path)
+    if report.missing or report.shape_mismatch:
+        first = (report.missing or report.shape_mismatch)[0]
+        raise InputError(f"{path}: not the expected architecture for the {prior.name} prior: "
+                         f"{len(report.missing)} backbone tensors missing, {len(report.shape_mismatch)} of another "
+                         f"shape (first: {first})", detail=report.summary(), path=path)
+    return report
+
+
+def load_pretrained(model: nn.Module, path: str | Path, backbone: str | None = None) -> LoadReport:
+    """Fill `model` from ``model.pretrained``: a prior name of its backbone (default: the model's
+    ``config.backbone``) or a local file (see the module doc)."""
+    backbone = backbone or model.config.backbone  # type: ignore[attr-defined]
+    prior = find_prior(str(path), backbone)
+    if prior is not None:
+        return load_prior(model, prior)
+    return _load_file(model, Path(path))
 
 
 def _is_deconv_key(key: str) -> bool:

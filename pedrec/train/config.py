@@ -14,8 +14,8 @@ from typing import Any, Literal
 
 from pedrec.config import ConfigError, apply_overrides, deep_merge, from_dict, load_yaml_with_inheritance
 from pedrec.dataset.kinds import KIND_NAMES, dataset_kind
-from pedrec.geometry import ORIENTATION_FRAMES
-from pedrec.nn.config import ORIENTATION_LOSSES, ORIENTATION_READOUTS
+from pedrec.nn.config import ModelConfig
+from pedrec.nn.pretrained import prior_names
 from pedrec.transforms.photometric import PhotometricConfig
 
 DATASET_KINDS: tuple[str, ...] = KIND_NAMES
@@ -109,30 +109,6 @@ class AugmentSettings:
 
 
 @dataclass
-class ModelSettings:
-    """pedrec.nn.ModelConfig fields (input size lives here too)."""
-
-    backbone: str = "resnet50"
-    input_height: int = 256
-    input_width: int = 192
-    deconv_channels: int = field(default=256, metadata={"min": 1})
-    orientation_readout: str = field(default="circular", metadata={"choices": ORIENTATION_READOUTS})
-    orientation_loss: str = field(default="bins_ce", metadata={"choices": ORIENTATION_LOSSES})
-    phi_sigma_deg: float = field(default=8.0, metadata={"min": 0.1})
-    theta_sigma_deg: float = field(default=8.0, metadata={"min": 0.1})
-    orientation_frame: str = field(default="camera", metadata={"choices": ORIENTATION_FRAMES})
-    pretrained: str | None = None
-
-    def validate(self) -> None:
-        self.model_config()  # raises ValueError with the model's message
-
-    def model_config(self):
-        from pedrec.nn.config import ModelConfig
-
-        return ModelConfig(**{k: getattr(self, k) for k in ModelConfig.__dataclass_fields__})
-
-
-@dataclass
 class StageConfig:
     """One curriculum stage, run `cycles` times. A cycle is a frozen phase then an unfrozen phase.
 
@@ -209,7 +185,7 @@ class TrainConfig:
     keep_epoch_checkpoints: bool = False
     log_every: int = field(default=50, metadata={"min": 1})
     data: DataConfig = field(default_factory=DataConfig)
-    model: ModelSettings = field(default_factory=ModelSettings)
+    model: ModelConfig = field(default_factory=ModelConfig)
     augment: AugmentSettings = field(default_factory=AugmentSettings)
     optim: OptimConfig = field(default_factory=OptimConfig)
     stage_defaults: dict[str, Any] = field(default_factory=dict)  # merged into every stage by load_train_config
@@ -250,7 +226,7 @@ def resolve_paths(cfg: TrainConfig, base: Path) -> TrainConfig:
             setattr(d, key, _resolve(getattr(d, key), base))
     if cfg.init_checkpoint:
         cfg.init_checkpoint = _resolve(cfg.init_checkpoint, base)
-    if cfg.model.pretrained and cfg.model.pretrained != "imagenet":  # "imagenet": torchvision's weights API
+    if cfg.model.pretrained and cfg.model.pretrained not in prior_names():  # a prior name is no path
         cfg.model.pretrained = _resolve(cfg.model.pretrained, base)
     return cfg
 
@@ -288,7 +264,6 @@ __all__ = [
     "DataConfig",
     "DatasetConfig",
     "LrFindConfig",
-    "ModelSettings",
     "OptimConfig",
     "StageConfig",
     "TASK_NAMES",

@@ -107,16 +107,33 @@ class OneCycle:
         self.apply()
 
 
+def always_frozen_prefixes(model: nn.Module) -> tuple[str, ...]:
+    """Parameter-name prefixes (within the backbone) of its leading ``config.frozen_stages`` stages."""
+    n = int(getattr(getattr(model, "config", None), "frozen_stages", 0) or 0)
+    if n == 0:
+        return ()
+    stages = model.backbone.stages()
+    if n > len(stages):
+        raise ValueError(f"frozen_stages: {n}, but backbone {model.config.backbone!r} has {len(stages)} stages "
+                         f"({', '.join(name for name, _ in stages)})")
+    return tuple(p for _, prefixes in stages[:n] for p in prefixes)
+
+
 def set_backbone_frozen(model: nn.Module, frozen: bool) -> None:
-    """Freeze (requires_grad False) or unfreeze the parameters under ``model.backbone``."""
-    for p in model.backbone.parameters():
-        p.requires_grad_(not frozen)
+    """Freeze (requires_grad False) or unfreeze the parameters under ``model.backbone``; the leading
+    ``config.frozen_stages`` stages stay frozen either way."""
+    always = always_frozen_prefixes(model)
+    for name, p in model.backbone.named_parameters():
+        p.requires_grad_(not frozen and not name.startswith(always))
 
 
 def set_train_mode(model: nn.Module, frozen: bool, freeze_bn: bool = True) -> None:
-    """model.train(); with a frozen backbone and freeze_bn, its BatchNorm layers stay in eval (stats fixed)."""
+    """model.train(); with a frozen backbone and freeze_bn, its BatchNorm layers stay in eval (stats fixed), and
+    those of always-frozen stages do in any case."""
     model.train()
-    if frozen and freeze_bn:
-        for m in model.backbone.modules():
-            if isinstance(m, nn.modules.batchnorm._BatchNorm):
+    always = always_frozen_prefixes(model)
+    if freeze_bn:
+        for name, m in model.backbone.named_modules():
+            if isinstance(m, nn.modules.batchnorm._BatchNorm) and (frozen or (always and
+                                                                              f"{name}.".startswith(always))):
                 m.eval()

@@ -103,7 +103,7 @@ class Trainer:
         self.channels_last = self.precision.channels_last
         self.autocast = autocast_factory(self.precision.precision, self.device)
         torch.manual_seed(cfg.seed)  # identical initial weights on every rank
-        self.model_config = cfg.model.model_config()
+        self.model_config = cfg.model
         self.model = build_model(self.model_config)
         self.loss = PedRecLoss.from_config(self.model_config, uncertainty=cfg.optim.uncertainty_weighting)
         if cfg.init_checkpoint:

@@ -114,7 +114,7 @@ def test_legacy_checkpoint_takes_its_orientation_frame_from_extra(tmp_path, tiny
     assert got["model"] == {"backbone": "resnet18", "orientation_frame": "allocentric"}
     # a frame the model does not know fails naming the file
     bad = _save_legacy(tmp_path / "bad.pt", model, tiny_config, {"orientation_frame": "world"})
-    with pytest.raises(ValueError, match="bad.pt: bad model_config: model config: orientation_frame must be one of"):
+    with pytest.raises(ValueError, match="bad.pt: bad model_config: orientation_frame must be one of"):
         checkpoint.load(bad)
     # a current checkpoint keeps its own frame whatever its extra says
     cfg = ModelConfig(**{**tiny_config.to_dict(), "orientation_frame": "allocentric"})

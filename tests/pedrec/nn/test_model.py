@@ -26,15 +26,16 @@ EXPECTED_SHAPES = {
 
 @pytest.mark.parametrize("backbone", sorted(BACKBONES))
 def test_output_shapes_and_ranges_for_every_backbone(backbone):
-    model = PedRecNet(ModelConfig(backbone=backbone, input_height=64, input_width=64, deconv_channels=8)).eval()
+    side = max(64, BACKBONES[backbone].min_input_size)
+    model = PedRecNet(ModelConfig(backbone=backbone, input_height=side, input_width=side, deconv_channels=8)).eval()
     with torch.no_grad():
-        out = model(torch.randn(2, 3, 64, 64))
+        out = model(torch.randn(2, 3, side, side))
     assert isinstance(out, PedRecOutput)
     assert {k: tuple(v.shape) for k, v in out._asdict().items()} == {k: (2, *s) for k, s in EXPECTED_SHAPES.items()}
     for name in ("joints_2d", "joints_3d", "visibility", "orientation"):
         t = getattr(out, name)
         assert t.dtype == torch.float32 and ((t >= 0) & (t <= 1)).all(), name
-    assert model.head_orientation.body_phi.in_features == backbone_channels(backbone) + 768
+    assert model.head_orientation.body_phi.in_features == BACKBONES[backbone].embedding_dim + 768
 
 
 def test_resnet50_parameter_count_matches_reference():

@@ -74,31 +74,31 @@ def test_imagenet_keyword_loads_torchvisions_file_from_the_hub_cache(tmp_path, t
     """Offline: a state dict written where torchvision's weights API keeps resnet18's ImageNet file is loaded."""
     from torchvision.models import ResNet18_Weights
 
-    from pedrec.nn.pretrained import hub_cache_path, resolve_pretrained
+    from pedrec.nn.backbones.resnet import hub_cache_path, imagenet_file
 
     monkeypatch.setenv("TORCH_HOME", str(tmp_path / "torch_home"))
     expected = tmp_path / "torch_home" / "hub" / "checkpoints" / "resnet18-f37072fd.pth"
     assert hub_cache_path(ResNet18_Weights.IMAGENET1K_V1.url) == expected
     with pytest.raises(FileNotFoundError, match="resnet18-f37072fd.pth"):
-        resolve_pretrained("imagenet", "resnet18", download=False)
+        imagenet_file("resnet18", download=False)
     resnet = models.resnet18(weights=None)
     torch.nn.init.constant_(resnet.layer2[0].conv1.weight, 0.125)
     expected.parent.mkdir(parents=True)
     torch.save(resnet.state_dict(), expected)
-    assert resolve_pretrained("imagenet", "resnet18") == expected
+    assert imagenet_file("resnet18") == expected
     model = build_model(ModelConfig(**{**tiny_config.to_dict(), "pretrained": "imagenet"}))
     assert f"pretrained weights from {expected}" in capsys.readouterr().out
     torch.testing.assert_close(model.backbone.layer2[0].conv1.weight, resnet.layer2[0].conv1.weight)
 
 
 def test_imagenet_keyword_offline_without_the_file_is_one_clear_error(tmp_path, tiny_config, monkeypatch):
-    from pedrec.nn import pretrained
+    from pedrec.nn.backbones import resnet
 
     def offline(*args, **kwargs):
         raise OSError("[Errno -3] Temporary failure in name resolution")
 
     monkeypatch.setenv("TORCH_HOME", str(tmp_path / "empty_home"))
-    monkeypatch.setattr(pretrained.torch.hub, "download_url_to_file", offline)
+    monkeypatch.setattr(resnet.torch.hub, "download_url_to_file", offline)
     with pytest.raises(FileNotFoundError) as err:
         build_model(ModelConfig(**{**tiny_config.to_dict(), "pretrained": "imagenet"}))
     msg = str(err.value)
