@@ -179,6 +179,23 @@ def body_phi_from_joints(joints: np.ndarray) -> np.ndarray:
     return np.where(np.hypot(fx, fz) > 1e-9, phi, np.nan)
 
 
+def body_direction_from_joints(joints: np.ndarray) -> np.ndarray:
+    """Body forward direction(s) (..., 3) read off camera-frame 3D joints (..., 26, 3): the body's up (hip centre to
+    neck) crossed with its left-right axis (as in :func:`body_phi_from_joints`, whose phi it has for an upright
+    body). Not unit length; zero where the joints are degenerate."""
+    j = np.asarray(joints, dtype=np.float64)
+    axis = sum(j[..., a, :] - j[..., b, :] for a, b in _LEFT_RIGHT)
+    up = j[..., JOINT_INDEX["neck"], :] - j[..., JOINT_INDEX["hip_center"], :]
+    return np.cross(up, axis)
+
+
+def head_direction_from_joints(joints: np.ndarray) -> np.ndarray:
+    """Head forward direction(s) (..., 3) read off camera-frame 3D joints: from the ears' midpoint to the nose."""
+    j = np.asarray(joints, dtype=np.float64)
+    ears = 0.5 * (j[..., JOINT_INDEX["left_ear"], :] + j[..., JOINT_INDEX["right_ear"], :])
+    return j[..., JOINT_INDEX["nose"], :] - ears
+
+
 # --- allocentric (ray-relative) orientation ---------------------------------------------------
 
 

@@ -10,9 +10,9 @@ episodes_per_shard: 3
 frames_per_episode: 16
 frame_stride: 4
 fps: 30
-render:
-  width: 480
-  height: 360
+render:                           # photo scale (people 26 m away are still ~60 px tall; docs/rendering.md)
+  width: 1280
+  height: 960
 camera:
   mount: car
   height_m: [1.1, 1.6]

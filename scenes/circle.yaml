@@ -10,9 +10,9 @@ episodes_per_shard: 3
 frames_per_episode: 16
 frame_stride: 6
 fps: 30
-render:
-  width: 480
-  height: 360
+render:                           # photo scale (persons ~70-290 px tall, median ~130; docs/rendering.md)
+  width: 960
+  height: 720
   msaa_samples: 0
   shadow_size: 1024
   image_format: jpg
@@ -20,7 +20,7 @@ render:
 camera:
   mount: static
   height_m: [0.9, 1.6]
-  distance_m: [2.0, 26.0]
+  distance_m: [2.5, 12.0]
   fovy_deg: [40.0, 65.0]
   pitch_deg: [-4.0, 4.0]
   yaw_offset_deg: [-40.0, 40.0]

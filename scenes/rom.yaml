@@ -8,13 +8,13 @@ episodes_per_shard: 3
 frames_per_episode: 16
 frame_stride: 3
 fps: 30
-render:
-  width: 480
-  height: 360
+render:                           # photo scale (persons ~150-500 px tall; docs/rendering.md)
+  width: 960
+  height: 720
 camera:
   mount: orbit
   height_m: [0.3, 3.5]
-  distance_m: [2.0, 14.0]
+  distance_m: [2.0, 10.0]
   fovy_deg: [35.0, 65.0]
   pitch_deg: [-5.0, 5.0]
   yaw_offset_deg: [-20.0, 20.0]

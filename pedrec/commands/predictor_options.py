@@ -10,7 +10,8 @@ from pedrec.cli_common import CliError
 
 def add_predictor_options(p: argparse.ArgumentParser) -> None:
     """--checkpoint, --flip-test, --batch-size, --bf16, --device and --threads."""
-    p.add_argument("--checkpoint", required=True, help="checkpoint written by pedrec.nn.checkpoint.save")
+    p.add_argument("--checkpoint", required=True, help="checkpoint written by pedrec.nn.checkpoint.save, or "
+                   "builtin:blazepose (off-the-shelf BlazePose, no training)")
     p.add_argument("--flip-test", action="store_true", help="merge with the prediction of the flipped crop")
     p.add_argument("--batch-size", type=int, default=32, help="crops per forward pass (default 32)")
     p.add_argument("--bf16", action="store_true", help="bfloat16 autocast (fast on CPUs with AMX)")

@@ -75,9 +75,18 @@ def set_threads(n: int) -> None:
     torch.set_num_threads(int(n))
 
 
-def load_predictor(checkpoint: str, device: str = "cpu", bf16: bool = False) -> tuple[ModelPredictor, dict]:
-    """Load a checkpoint written by pedrec.nn.checkpoint.save -> (predictor, checkpoint extra)."""
+def load_predictor(checkpoint: str, device: str = "cpu", bf16: bool = False) -> tuple[Predictor, dict]:
+    """Load a checkpoint written by pedrec.nn.checkpoint.save -> (predictor, checkpoint extra).
+
+    ``builtin:blazepose`` is off-the-shelf BlazePose instead (:mod:`pedrec.eval.blazepose_readout`; extra is {}).
+    """
+    from pedrec.eval.blazepose_readout import NAME as BLAZEPOSE
     from pedrec.nn import checkpoint as ckpt
+
+    if str(checkpoint) == BLAZEPOSE:
+        from pedrec.eval.blazepose_readout import BlazePosePredictor
+
+        return BlazePosePredictor(device=device), {}
 
     model, extra = ckpt.load(checkpoint, map_location=device)
     return ModelPredictor(model, device=device, bf16=bf16), extra

@@ -38,17 +38,31 @@ def head_block(in_channels: int, channels: int, upsample: bool) -> nn.Sequential
 
 
 class Pose2DHead(nn.Module):
-    """Its own block (third deconv), 1x1 conv to one heatmap per joint, 2D soft-argmax."""
+    """Its own block (third deconv), 1x1 conv to one heatmap per joint, 2D soft-argmax.
+
+    On a stride-4 trunk (no upsampling) a second 1x1 conv (``direct``) maps the trunk's features straight to heatmap
+    logits and is added: where the backbone already computes heatmaps (BlazePose's decoder), a prior can fill it
+    while the block's own conv starts at zero (:meth:`zero_block_output`), so training starts from the prior's 2D.
+    """
 
     def __init__(self, channels: int, num_joints: int = NUM_JOINTS, in_channels: int | None = None,
                  upsample: bool = True) -> None:
         super().__init__()
-        self.deconv = head_block(in_channels or channels, channels, upsample)
+        in_channels = in_channels or channels
+        self.deconv = head_block(in_channels, channels, upsample)
         self.heatmap = nn.Conv2d(channels, num_joints, kernel_size=1)
+        self.direct = None if upsample else nn.Conv2d(in_channels, num_joints, kernel_size=1)
+
+    def zero_block_output(self) -> None:
+        """Zero the block path's heatmap conv: the logits are then the direct conv's alone."""
+        nn.init.zeros_(self.heatmap.weight)
+        nn.init.zeros_(self.heatmap.bias)
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """-> ((B, J, 2) [x, y] in [0, 1], (B, J, H, W) heatmap logits)."""
         logits = self.heatmap(self.deconv(x))
+        if self.direct is not None:
+            logits = logits + self.direct(x)
         coords, _ = soft_argmax_2d(logits)
         return coords, logits
 

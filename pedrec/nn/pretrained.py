@@ -94,7 +94,8 @@ def _load_file(model: nn.Module, path: Path) -> LoadReport:
 
 
 def load_prior(model: nn.Module, prior: Prior) -> LoadReport:
-    """Fill ``model.backbone`` from a prior; InputError naming the file unless every backbone tensor matched."""
+    """Fill ``model.backbone`` (and heads, where the prior has them) from a prior; InputError naming the file unless
+    every backbone tensor matched."""
     path = prior.locate()
     report = prior.load(model.backbone, path)
     if report.missing or report.shape_mismatch:
@@ -102,6 +103,8 @@ def load_prior(model: nn.Module, prior: Prior) -> LoadReport:
         raise InputError(f"{path}: not the expected architecture for the {prior.name} prior: "
                          f"{len(report.missing)} backbone tensors missing, {len(report.shape_mismatch)} of another "
                          f"shape (first: {first})", detail=report.summary(), path=path)
+    if prior.init_heads is not None:
+        report.matched += prior.init_heads(model, path)
     return report
 
 

@@ -167,7 +167,38 @@ def _buffer(model: Any, graph: Any, tid: int, path: Path) -> np.ndarray | None:
     return arr.reshape(shape)
 
 
-def _parse(path: Path) -> tuple[GraphSpec, dict[int, np.ndarray]]:
+class _Constants:
+    """The constant tensors of a graph, decoded on first use (a file's unused tensors may be of types not read here)."""
+
+    def __init__(self, model: Any, graph: Any, path: Path) -> None:
+        self.model, self.graph, self.path = model, graph, path
+        self.values: dict[int, np.ndarray] = {}
+        self.dequantized: dict[int, int] = {}  # output tensor id -> the constant it dequantises
+
+    def get(self, tid: int) -> np.ndarray | None:
+        if tid in self.dequantized:
+            src = self[self.dequantized[tid]]
+            return src.astype(np.float32)
+        if tid not in self.values:
+            arr = _buffer(self.model, self.graph, tid, self.path)
+            if arr is None:
+                return None
+            self.values[tid] = arr
+        return self.values[tid]
+
+    def __getitem__(self, tid: int) -> np.ndarray:
+        arr = self.get(tid)
+        if arr is None:
+            raise InputError(f"{self.path}: tensor {tid} should be constant but has no data", path=self.path)
+        return arr
+
+    def dequantize(self, src: int, dst: int, where: str) -> None:
+        if self.graph.Tensors(src).Buffer() == 0:
+            raise ValueError(f"{where}: only constant tensors can be dequantised")
+        self.dequantized[dst] = src
+
+
+def _parse(path: Path) -> tuple[GraphSpec, _Constants]:
     """Spec and constants (dequantised to float32, keyed by the id of the tensor the graph uses) of a file."""
     import tflite
 
@@ -181,11 +212,7 @@ def _parse(path: Path) -> tuple[GraphSpec, dict[int, np.ndarray]]:
     names = {i: graph.Tensors(i).Name().decode() for i in range(graph.TensorsLength())}
     shapes = {i: [int(s) for s in graph.Tensors(i).ShapeAsNumpy()] if graph.Tensors(i).ShapeLength() else []
               for i in range(graph.TensorsLength())}
-    consts: dict[int, np.ndarray] = {}
-    for i in range(graph.TensorsLength()):
-        arr = _buffer(model, graph, i, path)
-        if arr is not None:
-            consts[i] = arr
+    consts = _Constants(model, graph, path)
     ops: list[OpSpec] = []
     for k in range(graph.OperatorsLength()):
         op = graph.Operators(k)
@@ -194,9 +221,7 @@ def _parse(path: Path) -> tuple[GraphSpec, dict[int, np.ndarray]]:
         outs = [int(i) for i in op.OutputsAsNumpy()]
         where = f"{path}: operator {k} ({kind})"
         if kind == "DEQUANTIZE":
-            if ins[0] not in consts:
-                raise ValueError(f"{where}: only constant tensors can be dequantised")
-            consts[outs[0]] = consts[ins[0]].astype(np.float32)
+            consts.dequantize(ins[0], outs[0], where)
             continue
         if kind not in SUPPORTED_OPS:
             raise ValueError(f"{where}: operator not supported (supported: {', '.join(SUPPORTED_OPS)})")
@@ -274,7 +299,13 @@ def read_weights(path: str | Path, spec: GraphSpec) -> dict[str, torch.Tensor]:
     The file must hold the same graph: an operator list or a weight shape that differs is an InputError naming
     the file and the first operator that does not match."""
     path = Path(path)
-    file_spec, consts = _parse(path)
+    try:
+        file_spec, consts = _parse(path)
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"{path}: not the expected architecture ({str(exc).removeprefix(f'{path}: ')})",
+                         path=path) from None
     by_output = {op.outputs[0]: op for op in file_spec.ops}
     state: dict[str, torch.Tensor] = {}
     for k, op in enumerate(spec.ops):
@@ -423,6 +454,10 @@ class TFLiteGraph(nn.Module):
         if len(spec.inputs) != 1:
             raise ValueError(f"TFLiteGraph: graphs with one input only, got {len(spec.inputs)}")
         self.spec = spec
+        unknown = sorted({op.op for op in spec.ops} - set(_MODULES))
+        if unknown:
+            raise ValueError(f"TFLiteGraph: operator {unknown[0]} is not supported (supported: "
+                             f"{', '.join(SUPPORTED_OPS)})")
         self.layers = nn.ModuleList(_MODULES[op.op](op) for op in spec.ops)
         self._wiring = [(op.inputs, op.outputs[0]) for op in spec.ops]
         last_use: dict[int, int] = {}

@@ -25,10 +25,13 @@ PHI_BINS = 36
 THETA_BINS = 18
 SIZE_BINS = 40
 #: Scalar quantities with summary rows in the statistics table, with units.
-SCALARS: dict[str, str] = {"b2d": "px", "b3d": "mm", "d": "mm"}
+SCALARS: dict[str, str] = {"b2d": "px", "box_h": "px", "b3d": "mm", "d": "mm"}
 ANGLES: tuple[str, ...] = ("body_phi", "head_phi", "body_theta", "head_theta")
 #: Quantities compared between datasets.
-COMPARED: tuple[str, ...] = ("b2d", "b3d", "d", "body_phi", "head_phi", "body_theta", "head_theta", "body_height")
+COMPARED: tuple[str, ...] = ("b2d", "box_h", "b3d", "d", "body_phi", "head_phi", "body_theta", "head_theta",
+                             "body_height")
+#: Percentiles reported for the box height (the photographs' yardstick: median and the 10-90 % range).
+BOX_H_PERCENTILES: tuple[int, ...] = (10, 50, 90)
 
 
 def summary(values: np.ndarray) -> dict[str, float | int | None]:
@@ -147,7 +150,11 @@ def dataset_stats(labels: DatasetLabels) -> dict:
             out[f"{key}_entropy"] = normalized_entropy(counts)
         s = summary(values)
         out[f"{key}_mean"] = s["mean"]
-    for key in ("b2d", "b3d", "d", "body_height"):
+    box_h = quantity(labels, "box_h")
+    finite = box_h[np.isfinite(box_h)] if box_h is not None else np.zeros(0)
+    for q in BOX_H_PERCENTILES:
+        out[f"box_h_p{q}"] = float(np.percentile(finite, q)) if finite.size else None
+    for key in ("b2d", "box_h", "b3d", "d", "body_height"):
         values = quantity(labels, key)
         edges = size_edges([values]) if values is not None else None
         if edges is not None:

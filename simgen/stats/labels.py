@@ -5,6 +5,7 @@ reduced to :class:`DatasetLabels`: one value per record for each statistic, NaN 
 no such label. Definitions (also in docs/stats.md and the report):
 
   b2d   diagonal of the 2D person box, sqrt(w^2 + h^2), px (PedRec: ``persons/bbox``, the visible box)
+  box_h height of the 2D person box, px (how large a person is in the image; photographs are the yardstick)
   b3d   diagonal of the axis-aligned 3D bounding box of the labelled 3D joints, mm (>= 2 joints)
   d     Euclidean distance from the camera centre to the hip_center, |env_position|, mm
 """
@@ -49,6 +50,7 @@ class DatasetLabels:
     out_of_frame: np.ndarray | None = None  # (n, 26) outside the image
     actions: np.ndarray | None = None  # (n,) str, '' = none
     body_height: np.ndarray | None = None  # (n,) mm
+    box_h: np.ndarray | None = None  # (n,) px, the person box's height
     thumbnail: Callable[[int], Thumbnail] | None = None
 
     @property
@@ -57,7 +59,8 @@ class DatasetLabels:
 
     def __post_init__(self) -> None:
         n = self.b2d.shape[0]
-        for key in ("b3d", "d", "body_theta", "body_phi", "head_theta", "head_phi", "actions", "body_height"):
+        for key in ("b3d", "d", "body_theta", "body_phi", "head_theta", "head_phi", "actions", "body_height",
+                    "box_h"):
             value = getattr(self, key)
             if value is not None and value.shape != (n,):
                 raise ValueError(f"{self.name}: {key} has shape {value.shape}, expected ({n},)")
@@ -135,6 +138,7 @@ def from_pedrec(path: str | os.PathLike, name: str | None = None) -> DatasetLabe
         kind="pedrec",
         source=str(path),
         b2d=box_diagonal(field("persons/bbox")),
+        box_h=field("persons/bbox").astype(np.float64).reshape(-1, 4)[:, 3],
         b3d=joint_box_diagonal(field("persons/joints_3d"), supported),
         d=camera_distance(field("persons/env_position")),
         body_theta=body[:, 0],
@@ -198,6 +202,7 @@ def from_samples(samples: Sequence, name: str, kind: str, source: str) -> Datase
         kind=kind,
         source=source,
         b2d=box_diagonal(boxes),
+        box_h=boxes[:, 3].copy(),
         b3d=joint_box_diagonal(joints_3d, valid_3d),
         d=camera_distance(position),
         body_theta=angles[:, 0],

@@ -259,11 +259,45 @@ def plot_compare_quantity(key: str, entry: dict, path: str | os.PathLike) -> Pat
             _polar_bars(ax, entry["edges"], counts, label=name, alpha=0.45)
     else:
         fig, ax = plt.subplots(figsize=(6, 3.5))
-        unit = {"b2d": "px", "b3d": "mm", "d": "mm", "body_height": "mm"}.get(key, "deg")
+        unit = {"b2d": "px", "box_h": "px", "b3d": "mm", "d": "mm", "body_height": "mm"}.get(key, "deg")
         for name, counts in entry["counts"].items():
             _bars(ax, entry["edges"], counts, f"{key} [{unit}]", label=name, step=True)
     ax.set_title(key, fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def plot_box_heights(heights: dict[str, np.ndarray], path: str | os.PathLike) -> Path:
+    """The person-box heights of each dataset side by side (log scale): a violin per dataset with its 10th, 50th
+    and 90th percentile marked and written beside it."""
+    plt = _plt()
+    named = {k: np.asarray(v, np.float64)[np.isfinite(v) & (np.asarray(v) > 0)] for k, v in heights.items()
+             if v is not None}
+    named = {k: v for k, v in named.items() if v.size}
+    fig, ax = plt.subplots(figsize=(max(4.0, 1.6 * len(named) + 1.5), 4.0))
+    if not named:
+        _empty(ax, "no person boxes")
+        return save_figure(fig, path)
+    names = list(named)
+    logs = [np.log10(named[k]) for k in names]
+    parts = ax.violinplot(logs, showextrema=False, widths=0.8)
+    for body in parts["bodies"]:
+        body.set_alpha(0.45)
+    for i, k in enumerate(names, start=1):
+        p10, p50, p90 = np.percentile(named[k], [10, 50, 90])
+        ax.vlines(i, np.log10(p10), np.log10(p90), color="k", lw=2)
+        ax.plot([i], [np.log10(p50)], "o", color="white", mec="k", ms=6)
+        ax.text(i + 0.12, np.log10(p50), f"{p50:.0f} px\n({p10:.0f}-{p90:.0f})\nn={named[k].size}", fontsize=7,
+                va="center")
+    ticks = [v for v in (10, 20, 50, 100, 200, 500, 1000, 2000) if
+             min(x.min() for x in logs) - 0.3 <= np.log10(v) <= max(x.max() for x in logs) + 0.3]
+    ax.set_yticks(np.log10(ticks))
+    ax.set_yticklabels([str(t) for t in ticks])
+    ax.set_xticks(range(1, len(names) + 1))
+    ax.set_xticklabels(names, rotation=20, ha="right", fontsize=7)
+    ax.set_ylabel("person box height [px] (log)")
+    ax.set_title("person box heights: median (10-90 %)", fontsize=9)
     fig.tight_layout()
     return save_figure(fig, path)
 

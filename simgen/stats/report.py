@@ -26,6 +26,8 @@ DEFINITIONS: dict[str, str] = {
     "n": "number of person records (person-frames) in the dataset",
     "b2d": "2D box size: diagonal sqrt(w^2 + h^2) of the person box in px (PedRec: persons/bbox, the visible "
     "box; COCO: the annotation box clipped to the image)",
+    "box_h": "2D box height: the height of the person box in px (the same box as b2d); the report also gives its "
+    "10th, 50th and 90th percentile (box_h_p10, _p50, _p90)",
     "b3d": "3D box size: diagonal of the axis-aligned bounding box of the labelled 3D joints in mm "
     "(records with at least 2 labelled 3D joints)",
     "d": "camera distance: Euclidean distance from the camera centre to the hip_center, |env_position|, in mm",
@@ -76,6 +78,8 @@ def paper_table(all_stats: list[dict]) -> tuple[list[dict], list[str]]:
             vals = [s[f"{key}_{k}"] for k in ("mean", "std", "min", "max")]
             row[s["name"]] = " / ".join(_num(v) for v in vals) if vals[0] is not None else "-"
         rows.append(row)
+    rows.append({"quantity": "box_h [px] p10 / median / p90",
+                 **{s["name"]: " / ".join(_num(s.get(f"box_h_p{q}")) for q in (10, 50, 90)) for s in all_stats}})
     for key in ("body_phi_entropy", "head_phi_entropy"):
         rows.append({"quantity": key, **{s["name"]: _num(s[key], 3) for s in all_stats}})
     return rows, columns
@@ -126,15 +130,16 @@ def build_blocks(
         if any(s["joints"]["supported"]):
             blocks.append(("h3", "Joint visibility and occlusion rates"))
             blocks.append(("table", jrows, jcols))
+    if comparison or compare_figs:
+        blocks.append(("h2", "Comparison" if comparison else "Person sizes"))
     if comparison:
-        blocks.append(("h2", "Comparison"))
         rows = []
         for key, entry in comparison.items():
             for pair, value in entry["overlap"].items():
                 rows.append({"quantity": key, "pair": pair, "histogram overlap": _num(value, 3)})
         blocks.append(("table", rows, ["quantity", "pair", "histogram overlap"]))
-        for rel, caption in compare_figs:
-            blocks.append(("img", rel, caption))
+    for rel, caption in compare_figs:
+        blocks.append(("img", rel, caption))
     return blocks
 
 
@@ -237,6 +242,10 @@ def _write_report(datasets: list[DatasetLabels], out: Path, thumbnails: int, see
         d.name: dataset_figures(d, s, plot_dir, thumbnails, seed) for d, s in zip(datasets, all_stats, strict=True)
     }
     compare_figs: list[tuple[str, str]] = []
+    heights = {d.name: d.box_h for d in datasets if d.box_h is not None and (d.box_h > 0).any()}
+    if heights:
+        plots.plot_box_heights(heights, plot_dir / "box_heights.png")
+        compare_figs.append(("plots/box_heights.png", "person box heights side by side (median, 10-90 %)"))
     if comparison:
         for key, entry in comparison.items():
             plots.plot_compare_quantity(key, entry, plot_dir / f"compare_{key}.png")

@@ -102,6 +102,8 @@ class Prior:
 
     locate() -> the local file (an InputError naming what to install when it is not there; never a download
     unless the prior says so). load(backbone, path) -> LoadReport, with keys prefixed by the model's "backbone.".
+    init_heads(model, path) -> the names of the model's head tensors it filled, for a prior that also carries
+    head weights (BlazePose's landmark heatmaps); None for a backbone-only prior.
     """
 
     name: str
@@ -110,6 +112,7 @@ class Prior:
     licence: str
     locate: Callable[[], Path]
     load: Callable[[Backbone, Path], LoadReport]
+    init_heads: Callable[[nn.Module, Path], list[str]] | None = None
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ import torch.nn.functional as F
 from pedrec.nn.backbones.base import UNIT, Backbone, BackboneFeatures, BackboneSpec, LoadReport, Prior
 from pedrec.nn.tflite_graph import GraphSpec, TFLiteGraph, read_weights
 from pedrec.nn.wheels import WheelFile, locate
+from pedrec.skeleton import BLAZEPOSE33, blazepose33_matrix
 
 WHEEL = WheelFile("mediapipe", "0.10.14", "mediapipe/modules/pose_landmark/pose_landmark_full.tflite", "Apache-2.0",
                   "pip install --no-deps mediapipe==0.10.14")
@@ -150,9 +151,31 @@ def read_heatmap_conv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     return state["layers.0.weight"][:, :, 0, 0].numpy(), state["layers.0.bias"].numpy()
 
 
+#: BlazePose's heatmap logits are flat for a softmax over the whole map; scaled by this they peak enough for the
+#: 2D soft-argmax (chosen on the COCO train persons of coco_train_mini, a training set: see docs/model.md).
+HEATMAP_TEMPERATURE = 3.0
+
+
+def init_2d_head(model: torch.nn.Module, path: Path) -> list[str]:
+    """Fill the 2D head's direct conv from BlazePose's heatmap conv (its landmarks mapped to the PedRec joints,
+    :func:`pedrec.skeleton.blazepose33_matrix`, times :data:`HEATMAP_TEMPERATURE`) and zero its block path, so the
+    untrained model's 2D joints are BlazePose's heatmap read-out."""
+    head = model.head_2d
+    if head.direct is None:
+        return []
+    weight, bias = read_heatmap_conv(path)
+    m = blazepose33_matrix()
+    n = len(BLAZEPOSE33)
+    with torch.no_grad():
+        head.direct.weight.copy_(torch.from_numpy(HEATMAP_TEMPERATURE * m @ weight[:n]).float()[:, :, None, None])
+        head.direct.bias.copy_(torch.from_numpy(HEATMAP_TEMPERATURE * m @ bias[:n]).float())
+    head.zero_block_output()
+    return ["head_2d.direct.weight", "head_2d.direct.bias"]
+
+
 PRIOR = Prior("blazepose", "BlazePose GHUM full pose landmark weights (MediaPipe), trained on real photographs",
               source=f"PyPI wheel {WHEEL.requirement}: {WHEEL.path}", licence=WHEEL.licence,
-              locate=weights_file, load=load_blazepose)
+              locate=weights_file, load=load_blazepose, init_heads=init_2d_head)
 
 SPECS: dict[str, BackboneSpec] = {
     "blazepose_full": BackboneSpec(builder=BlazePoseBackbone, out_channels=48, out_stride=4,
