@@ -58,6 +58,10 @@ class PedRecNet(nn.Module):
         self.config = config if config is not None else ModelConfig()
         cfg = self.config
         self.backbone = build_backbone(cfg.backbone)
+        n_stages = len(self.backbone.stages())
+        if cfg.frozen_stages > n_stages:
+            raise ValueError(f"frozen_stages: {cfg.frozen_stages}, but backbone {cfg.backbone!r} has {n_stages} "
+                             f"stages ({', '.join(name for name, _ in self.backbone.stages())})")
         c = cfg.deconv_channels
         n_up = upsamplings(self.backbone.out_stride)
         shared = [DeconvBlock(self.backbone.out_channels if i == 0 else c, c) for i in range(n_up - 1)]

@@ -1173,3 +1173,35 @@ def _unreadable_setup(which: str) -> Setup:
 if hasattr(os, "geteuid") and os.geteuid() != 0:  # root reads any file, so the case cannot be made there
     for _which in ("manifest", "shard", "checkpoint", "config", "boxes"):
         case(f"unreadable-{_which}", _unreadable_setup(_which))
+
+
+# --- prior weight files (model.pretrained given as a file like the wheels' ones) ---------------------------------
+
+
+def _prior_file_setup(backbone: str, damage: str) -> Setup:
+    """`pedrec train` with model.pretrained = a damaged copy of a wheel's weights file (truncated, or another
+    network's file): one line naming the file, no run folder."""
+
+    def setup(w: World, t: Path):
+        from pedrec.nn.backbones import BACKBONES
+
+        side = BACKBONES[backbone].min_input_size
+        good = next(iter(BACKBONES[backbone].priors.values())).locate()
+        if damage == "truncated":
+            bad = t / good.name
+            bad.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+        elif backbone == "blazepose_full":  # the pose detector of the same wheel
+            bad = good.parent.parent / "pose_detection" / "pose_detection.tflite"
+        else:  # another EfficientNet-Lite variant's file
+            bad = BACKBONES["efficientnet_lite2"].priors["imagenet"].locate()
+        argv = ["pedrec", "train", "--config", s(w.config), "--out", s(t / "run"), "--set",
+                f"model.backbone={backbone}", "--set", f"model.input_height={side}", "--set",
+                f"model.input_width={side}", "--set", f"model.pretrained={bad}"]
+        return argv, bad.name, [t / "run"]
+
+    return setup
+
+
+for _backbone in ("blazepose_full", "efficientnet_lite0"):
+    for _damage in ("truncated", "wrong_architecture"):
+        case(f"prior-file-{_backbone}-{_damage}", _prior_file_setup(_backbone, _damage))

@@ -128,6 +128,9 @@ class BackboneSpec:
     priors: dict[str, Prior] = field(default_factory=dict)
     description: str = ""
     min_input_size: int = 32  # the smallest input side the graph runs at
+    #: the prior whose loader reads a local file given as ``model.pretrained`` (strictly, like the prior); None:
+    #: such a file is matched by name and shape (torchvision / Simple-Baselines ResNet files)
+    files_as: str | None = None
 
 
 def copy_matching(module: nn.Module, state: dict[str, torch.Tensor], path: str | Path, prefix: str = "backbone.",

@@ -182,5 +182,6 @@ SPECS: dict[str, BackboneSpec] = {
                                    embedding_dim=BlazePoseBackbone.embedding_dim, normalization=UNIT,
                                    native_input_size=NATIVE_SIZE, priors={"blazepose": PRIOR},
                                    description="BlazePose GHUM full (MediaPipe pose landmark network)",
-                                   min_input_size=128),  # its regression branch pools down to stride 128
+                                   # its regression branch pools down to stride 128
+                                   min_input_size=128, files_as="blazepose"),
 }

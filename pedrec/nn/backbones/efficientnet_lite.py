@@ -94,7 +94,8 @@ def _spec(variant: int) -> BackboneSpec:
     size = _VARIANTS[variant][1]
     return BackboneSpec(builder=partial(EfficientNetLiteBackbone, variant), out_channels=1280, out_stride=32,
                         embedding_dim=1280, normalization=TF_BYTE, native_input_size=(size, size),
-                        priors={"imagenet": prior}, description=f"EfficientNet-Lite{variant} (timm)")
+                        priors={"imagenet": prior}, description=f"EfficientNet-Lite{variant} (timm)",
+                        files_as="imagenet")
 
 
 SPECS: dict[str, BackboneSpec] = {f"efficientnet_lite{v}": _spec(v) for v in _VARIANTS}

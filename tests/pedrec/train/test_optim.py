@@ -98,3 +98,24 @@ def test_frozen_backbone_gets_no_update_and_bn_stats_stay(model):
     set_backbone_frozen(m, False)
     set_train_mode(m, frozen=False)
     assert m.backbone.bn1.training and all(p.requires_grad for p in m.backbone.parameters())
+
+
+def test_frozen_stages_stay_frozen_when_the_backbone_is_unfrozen():
+    m = build_model(ModelConfig(**{**TINY_MODEL, "frozen_stages": 2}))  # stem and layer1 of the ResNet
+    set_backbone_frozen(m, False)
+    set_train_mode(m, frozen=False)
+    frozen = {n for n, p in m.backbone.named_parameters() if not p.requires_grad}
+    assert frozen and all(n.startswith(("conv1.", "bn1.", "layer1.")) for n in frozen)
+    assert {n for n, _ in m.backbone.named_parameters() if n.startswith(("conv1.", "layer1."))} <= frozen
+    assert all(p.requires_grad for n, p in m.backbone.named_parameters() if n.startswith("layer2."))
+    assert not m.backbone.bn1.training and not m.backbone.layer1[0].bn1.training and m.backbone.layer2[0].bn1.training
+    opt = build_optimizer(m, weight_decay=0.01)
+    for g in opt.param_groups:
+        g["lr"] = 1e-2
+    before = m.backbone.layer1[0].conv1.weight.clone()
+    out = m(torch.randn(2, 3, 64, 32))
+    out.joints_2d.sum().backward()
+    opt.step()
+    assert torch.equal(before, m.backbone.layer1[0].conv1.weight)
+    with pytest.raises(ValueError, match="frozen_stages: 9, but backbone 'resnet18' has 5 stages"):
+        build_model(ModelConfig(**{**TINY_MODEL, "frozen_stages": 9}))

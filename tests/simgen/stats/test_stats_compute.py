@@ -29,6 +29,10 @@ def test_constructed_dataset_exact_numbers(constructed):
     assert s["b2d_mean"] == pytest.approx(125.0)
     assert s["b2d_std"] == pytest.approx(math.sqrt(3125.0))
     assert (s["b2d_min"], s["b2d_max"]) == (pytest.approx(50.0), pytest.approx(200.0))
+    # box heights 40, 80, 120, 160 px: mean 100, percentiles by linear interpolation
+    assert s["box_h_mean"] == pytest.approx(100.0) and s["box_h_min"] == pytest.approx(40.0)
+    assert (s["box_h_p10"], s["box_h_p50"], s["box_h_p90"]) == (pytest.approx(52.0), pytest.approx(100.0),
+                                                               pytest.approx(148.0))
     # the unsupported far joint of record 3 does not widen its box
     assert s["b3d_mean"] == pytest.approx(1400.0)
     assert s["b3d_std"] == pytest.approx(math.sqrt(135000.0))

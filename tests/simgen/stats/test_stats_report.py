@@ -56,6 +56,8 @@ def test_report_files_and_pngs(report):
         "plots/compare_body_phi.png",
         "plots/compare_b2d.png",
         "plots/compare_overlap.png",
+        "plots/compare_box_h.png",
+        "plots/box_heights.png",
     }
     assert expected <= set(figures)
     assert "plots/coco_sample_phi_polar.png" not in figures  # COCO has no orientation labels
@@ -104,6 +106,7 @@ def test_stats_json_numbers(report):
     md = (out / "report.md").read_text()
     assert "| b2d [px] mean / std / min / max | " in md
     assert "| n | 360 | 4 | 12 |" in md
+    assert "| box_h [px] p10 / median / p90 | " in md and " 52 / 100 / 148 |" in md
 
 
 def test_cli_stats(tmp_path, circle_dataset, capsys):
