@@ -15,6 +15,10 @@ effects_ms_per_frame  camera effects (simgen.render.effects, motion blur include
 body_model     the scenario's humanoid.body_model (anny by default; --set humanoid.body_model=lofted)
 lofted_pipeline_fps, vs_lofted   with --vs-lofted: the pipeline on the same shards with lofted bodies, measured
                interleaved with the others, and pipeline_fps / lofted_pipeline_fps
+old_scale_pipeline_fps, ms_per_person_frame, old_scale_ms_per_person_frame, vs_old_scale   with --vs-old-scale:
+               the pipeline on the same shards at the scenes' former scale (480x360 and their former camera
+               distances: persons 5x smaller than photographed ones), interleaved; the cost per person-frame
+               at both scales and pipeline_fps / old_scale_pipeline_fps
 
 Usage: MUJOCO_GL=egl python bench/render_throughput.py [--scenario circle] [--frames 16] [--set k=v ...]
 Prints one JSON line (with `env`: CPU, capability, threads, torch, GPU). The defaults take under a minute on
@@ -57,6 +61,14 @@ def bare_render(cfg, seed: int, shard: int) -> int:
     return frames, time.perf_counter() - t0, time.process_time() - c0
 
 
+#: The scenes' former render size and camera distances (before photo scale), per scenario.
+OLD_SCALE: dict[str, list[str]] = {
+    "circle": ["render.width=480", "render.height=360", "camera.distance_m=[2.0, 26.0]"],
+    "rom": ["render.width=480", "render.height=360", "camera.distance_m=[2.0, 14.0]"],
+    "c01": ["render.width=480", "render.height=360"],
+}
+
+
 def _shard_job(args) -> float:
     cfg_dict, seed, shard, out = args
     os.environ["LP_NUM_THREADS"] = "1"
@@ -95,6 +107,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--set", dest="overrides", action="append", default=[])
     ap.add_argument("--vs-lofted", action="store_true", help="also time the pipeline with lofted bodies")
+    ap.add_argument("--vs-old-scale", action="store_true",
+                    help="also time the pipeline at the former 480x360 scale and camera distances")
     args = ap.parse_args(argv)
 
     from pedrec.config import to_dict
@@ -116,10 +130,19 @@ def main(argv: list[str] | None = None) -> int:
         )
         if lofted_cfg is not None:
             render_shard(lofted_cfg, args.seed, 3, os.path.join(tmp, "warm_lofted"))
+        old_cfg = (
+            load_scenario(args.scenario, [*overrides, *OLD_SCALE[args.scenario]]) if args.vs_old_scale else None
+        )
+        if old_cfg is not None:
+            render_shard(old_cfg, args.seed, 3, os.path.join(tmp, "warm_old"))
         # pipeline and bare renderer on the same two shards, interleaved to share the machine's noise
-        pipe_t = bare_t = pipe_cpu = bare_cpu = lofted_t = 0.0
-        records = frames = lofted_records = 0
+        pipe_t = bare_t = pipe_cpu = bare_cpu = lofted_t = old_t = 0.0
+        records = frames = lofted_records = old_records = 0
         for shard in (0, 1):
+            if old_cfg is not None:
+                t0 = time.perf_counter()
+                old_records += render_shard(old_cfg, args.seed, shard, os.path.join(tmp, "old")).records
+                old_t += time.perf_counter() - t0
             if lofted_cfg is not None:
                 t0 = time.perf_counter()
                 lofted_records += render_shard(lofted_cfg, args.seed, shard, os.path.join(tmp, "lofted")).records
@@ -164,6 +187,11 @@ def main(argv: list[str] | None = None) -> int:
     if lofted_cfg is not None:
         result["lofted_pipeline_fps"] = lofted_records / lofted_t
         result["vs_lofted"] = result["pipeline_fps"] / result["lofted_pipeline_fps"]
+    if old_cfg is not None:
+        result["old_scale_pipeline_fps"] = old_records / old_t
+        result["ms_per_person_frame"] = 1000.0 * pipe_t / records
+        result["old_scale_ms_per_person_frame"] = 1000.0 * old_t / old_records
+        result["vs_old_scale"] = result["pipeline_fps"] / result["old_scale_pipeline_fps"]
     print(json.dumps(result))
     return 0
 

@@ -147,3 +147,12 @@ for rung in "${RUNGS[@]}"; do
   score "$run"
 done
 score_readout
+"$BIN/python" experiments/write_prior_ladder.py --runs "$RUNS" --data "$OUT" --out "${DOCS:-docs}" \
+  --script experiments/prior_ladder.sh
+# The predictions on all 104 real persons come from the longest-trained best recipe (the command is on the page).
+pred=$("$BIN/python" -c "import json, sys; print(json.load(open(sys.argv[1]))['predictions_from'])" \
+  "${DOCS:-docs}/results.json")
+rm -rf "$OUT/real_persons_predict"
+"$BIN/pedrec" predict "$SHARED/real_persons/images" --checkpoint "$RUNS/$pred/last.pt" \
+  --boxes "$SHARED/real_persons/persons.json" --flip-test --no-draw \
+  --by-id "${DOCS:-docs}/sim2real/real_persons_predictions.json" --out "$OUT/real_persons_predict"

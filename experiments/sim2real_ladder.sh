@@ -15,7 +15,7 @@
 #   f_data2x  f_leg4's leg with twice the rendered person-frames: d's sets plus as many again from new render seeds
 #             (other people, clips and views; the pair to f_leg4: same init, recipe and number of samples)
 # Each rung is scored on the real persons (pedrec sim2real: body phi against the development labels, 2D OKS AP) and
-# on a SIM-C01-style street set in the realistic look. Writes docs/results.md + results.json + the ladder plot.
+# on a SIM-C01-style street set in the realistic look. Writes docs/random_init/results.md + results.json + the ladder plot.
 # Every step resumes: run it again after an interruption.
 #   bash experiments/sim2real_ladder.sh [RUNG ...]      (default: a b c d e f f_long f_longer f_longest f_leg4)
 #   (f_data2x runs only when named)
@@ -152,11 +152,11 @@ for rung in "${RUNGS[@]}"; do
     --set "data.val=[{kind: pedrec, name: sim_c01_val, path: ../$OUT/c01_val, max_samples: 256}]" "${rung_args[@]}"
   score "$run"
 done
-"$BIN/python" experiments/write_ladder.py --runs "$RUNS" --data "$OUT" --out "${DOCS:-docs}" \
+"$BIN/python" experiments/write_ladder.py --runs "$RUNS" --data "$OUT" --out "${DOCS:-docs/random_init}" \
   --script experiments/sim2real_ladder.sh --render-seconds "$render_s"
-# The best rung's predictions on all 104 real persons (the command is on docs/results.md).
-best=$("$BIN/python" -c "import json, sys; print(json.load(open(sys.argv[1]))['best_rung'])" "${DOCS:-docs}/results.json")
+# The best rung's predictions on all 104 real persons (the command is on docs/random_init/results.md).
+best=$("$BIN/python" -c "import json, sys; print(json.load(open(sys.argv[1]))['best_rung'])" "${DOCS:-docs/random_init}/results.json")
 rm -rf "$OUT/real_persons_predict"
 "$BIN/pedrec" predict "$SHARED/real_persons/images" --checkpoint "$RUNS/$best/last.pt" \
   --boxes "$SHARED/real_persons/persons.json" --flip-test --no-draw \
-  --by-id "${DOCS:-docs}/sim2real/real_persons_predictions.json" --out "$OUT/real_persons_predict"
+  --by-id "${DOCS:-docs/random_init}/sim2real/real_persons_predictions.json" --out "$OUT/real_persons_predict"

@@ -24,7 +24,7 @@ SMALLEST: dict[str, tuple[list[str], bool]] = {
     "retarget_speed": (["--max-frames", "10", "--rounds", "1"], False),
     "train_throughput": (["--steps", "1", "--warmup", "0", "--batch", "2", "--height", "64", "--width", "32",
                           "--deconv-channels", "8", "--precision", "fp32", "--channels-last", "off"], True),
-    "render_throughput": (["--frames", "4"], True),
+    "render_throughput": (["--frames", "2", "--vs-old-scale"], True),
     "looks_paint": (["--bodies", "1", "--size", "256"], True),
     "render_memory": (["--frames", "8", "--episode-frames", "4", "--every", "2", "--set", "render.width=96",
                        "--set", "render.height=72"], True),
@@ -76,3 +76,6 @@ def test_bench_prints_one_json_line(name):
         assert d["frames"] == 10 and d["frames_per_second"] > 0 and env["precision"] is None
     elif name == "render_throughput":
         assert d["person_frames"] > 0 and d["pipeline_fps"] > 0 and d["renderer_fps"] > 0
+        assert (d["width"], d["height"]) == (960, 720) and d["old_scale_pipeline_fps"] > 0
+        assert abs(d["vs_old_scale"] - d["pipeline_fps"] / d["old_scale_pipeline_fps"]) < 1e-9
+        assert d["ms_per_person_frame"] > 0 and d["old_scale_ms_per_person_frame"] > 0

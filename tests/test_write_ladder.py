@@ -91,3 +91,45 @@ def test_paired_difference_tells_noise_from_a_change(write_ladder):
     assert hi < 0 and abs(mean + 5.0) < 0.3
     mean, lo, hi = write_ladder.paired_difference(e0, rng.permutation(e0))  # the same errors, other persons
     assert lo < 0 < hi and abs(mean) < 1e-9
+
+
+@pytest.fixture
+def write_prior_ladder(monkeypatch):
+    monkeypatch.syspath_prepend(str(EXPERIMENTS))
+    sys.modules.pop("write_prior_ladder", None)
+    import write_prior_ladder
+
+    return write_prior_ladder
+
+
+def test_prior_ladder_page_rows_levers_flip_table_and_anchor(tmp_path, write_prior_ladder):
+    runs, docs = tmp_path / "runs", tmp_path / "docs"
+    _run(runs, "bp", mae=40.0, epochs=6)
+    _run(runs, "photo", mae=30.0, epochs=6)
+    _run(runs, "blazepose_readout", mae=45.0, epochs=0)
+    noflip = runs / "photo" / "sim2real_noflip"
+    noflip.mkdir()
+    (noflip / "sim2real.json").write_text(json.dumps({"real_body_phi_acc45": 0.5, "real_body_phi_mae": 33.0,
+                                                      "real_body_phi_gross90": 7, "real_2d_ap": 0.6,
+                                                      "real_body_phi_acc22_5": 0.3}))
+    anchor = tmp_path / "random_init.json"
+    anchor.write_text(json.dumps({"best_rung": "f_data2x", "ladder": {"f_data2x": {
+        "real_body_phi_acc22_5": 0.306, "real_body_phi_acc45": 0.531, "real_body_phi_mae": 67.5,
+        "real_body_phi_gross90": 18, "real_body_phi_n": 49, "real_2d_ap": 0.145, "real_pck02": 0.413,
+        "street": {"body_phi_mae": 31.6}, "train_samples": 311296, "train_seconds": 16140.0}}}))
+    (tmp_path / "labels.json").write_text(json.dumps({"labels": LABELS}))
+    assert write_prior_ladder.main(["--runs", str(runs), "--data", str(tmp_path / "none"), "--out", str(docs),
+                                    "--anchor", str(anchor), "--notes", str(tmp_path / "none.md"),
+                                    "--labels", str(tmp_path / "labels.json")]) == 0
+    summary = json.loads((docs / "results.json").read_text())
+    assert summary["best_rung"] == "photo" and summary["predictions_from"] == "photo"  # no "long" yet
+    assert list(summary["ladder"]) == ["bp", "photo", "blazepose_readout"]
+    lo, hi = summary["ladder"]["photo"]["real_body_phi_mae_interval"]
+    assert lo == hi == 30.0  # every person 30 deg off: the interval is a point
+    assert summary["ladder"]["photo"]["no_flip"]["real_body_phi_mae"] == 33.0
+    page = (docs / "results.md").read_text()
+    assert "| **photo** |" in page and "off-the-shelf BlazePose (`builtin:blazepose`)" in page
+    assert "anchor: the random-init ladder's best (f_data2x" in page and "| 67.5 |" in page
+    assert "| renders: today's scale -> photo scale | bp -> photo | -10.0 [-10.0, -10.0] (better) | - |" in page
+    assert "| photo | 50.0 / 33.0 / 7 | 40.0 / 30.0 / 20 | 0.600 / 0.100 |" in page
+    assert (docs / "images" / "prior_ladder.png").stat().st_size > 0
