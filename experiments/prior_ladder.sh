@@ -129,11 +129,11 @@ RUNGS=("$@")
 [ ${#RUNGS[@]} -eq 0 ] && RUNGS=(bp lite0 photo photo_lofted photo_nophotos photo_nolight photo_frozen photo_partly
   photo_192 photo_128 long)
 render_val
+if [ "${RUNGS[*]}" = render ]; then  # every set, nothing trained (to render ahead of training)
+  for look in photo today lofted nophotos nolight; do render_set "$look"; done
+  exit 0
+fi
 for rung in "${RUNGS[@]}"; do
-  if [ "$rung" = render ]; then
-    for look in photo today lofted nophotos nolight; do render_set "$look"; done
-    continue
-  fi
   look=$(look_of "$rung")
   render_set "$look"
   epochs=$PRIOR_EPOCHS
