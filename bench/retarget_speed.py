@@ -29,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     from pedrec.machine import environment_facts
-    from simgen.humanoid.body import sample_body
+    from simgen.humanoid.bodies.lofted.params import sample_body
     from simgen.retarget import ik, retarget_clip
     from simgen.retarget.clips import load_clip
 

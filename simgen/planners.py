@@ -15,9 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from simgen.episode import ActorPlan, EpisodePlan
-from simgen.humanoid.appearance import sample_appearance
-from simgen.humanoid.bodies import Body
-from simgen.humanoid.body import sample_body
+from simgen.humanoid.bodies import Body, body_model
 from simgen.mocap.clip import Clip
 from simgen.mocap.procedural import MOTIONS
 from simgen.render.composite import PANORAMA_FOCAL, horizon_row, place_photo, warp_photo
@@ -95,13 +93,9 @@ def _body(cfg: ScenarioConfig, rng: np.random.Generator) -> tuple[Body, int, obj
     """An actor's body and appearance, drawn from their seed ranges with the scenario's body model."""
     bseed = int(rng.integers(cfg.actors.body_seeds[0], cfg.actors.body_seeds[1] + 1))
     aseed = int(rng.integers(cfg.actors.appearance_seeds[0], cfg.actors.appearance_seeds[1] + 1))
-    if cfg.humanoid.body_model == "anny":
-        from simgen.humanoid.bodies.anny import sample_anny_body
-        from simgen.humanoid.bodies.looks_adapter import sample_look
-
-        body = sample_anny_body(bseed)
-        return body, bseed, sample_look(aseed, body), aseed
-    return sample_body(bseed), bseed, sample_appearance(aseed), aseed
+    model = body_model(cfg.humanoid.body_model)
+    body = model.sample_body(bseed)
+    return body, bseed, model.sample_appearance(aseed, body), aseed
 
 
 def _clip_frames(cfg: ScenarioConfig, clip: Clip, rng: np.random.Generator) -> np.ndarray:

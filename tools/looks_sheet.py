@@ -107,10 +107,9 @@ def default_body(seed: int) -> BodyMesh:
 
 def default_look(seed: int, mesh: BodyMesh) -> Look:
     """The seed's look, fitted to the age and sex of the seed's body, as the planners draw it."""
-    from simgen.humanoid.bodies.anny import sample_anny_body  # noqa: PLC0415
-    from simgen.humanoid.bodies.looks_adapter import sample_look as fitted_look  # noqa: PLC0415
+    from simgen.humanoid.bodies.anny import anny_look, sample_anny_body  # noqa: PLC0415
 
-    return fitted_look(seed, sample_anny_body(seed))
+    return anny_look(seed, sample_anny_body(seed))
 
 
 def render_sheet(seeds: Sequence[int], out: Path, body_fn: Callable[[int], BodyMesh] = default_body,

@@ -1,4 +1,4 @@
-"""Derive simgen's compact Anny body basis (simgen/humanoid/bodies/data/anny_basis.npz) from the `anny` package.
+"""Derive simgen's compact Anny body basis (simgen/humanoid/bodies/anny/data/anny_basis.npz) from the `anny` package.
 
 Why: building ``anny.Anny()`` the first time parses ~1,100 MakeHuman shape targets and takes 2-4 minutes on two
 cores (then ~800 MB in ~/.cache/anny). simgen only needs the rest shape of a body for a phenotype, and that is a
@@ -12,10 +12,10 @@ part segmentation per vertex. The result is ~4 MB and reproduces Anny's rest ver
 (the errors are measured here and written into the file's metadata).
 
 Data licence: Anny's MakeHuman-derived data is CC0 (https://github.com/naver/anny, data/mpfb2/LICENSE.md); the
-derived basis is CC0 as well. Provenance and licence: simgen/humanoid/bodies/data/SOURCES.md.
+derived basis is CC0 as well. Provenance and licence: simgen/humanoid/bodies/anny/data/SOURCES.md.
 
 Usage (needs the `anny` package; slow the first time, while anny builds its own cache):
-    python tools/make_anny_basis.py [--out simgen/humanoid/bodies/data/anny_basis.npz]
+    python tools/make_anny_basis.py [--out simgen/humanoid/bodies/anny/data/anny_basis.npz]
 Also writes tests/simgen/humanoid/data/anny_reference.npz: Anny's own rest vertices (a fixed vertex subset) and
 bone heads at random phenotypes, which the tests compare the basis against.
 """
@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "simgen" / "humanoid" / "bodies" / "data" / "anny_basis.npz"
+OUT = ROOT / "simgen" / "humanoid" / "bodies" / "anny" / "data" / "anny_basis.npz"
 REFERENCE = ROOT / "tests" / "simgen" / "humanoid" / "data" / "anny_reference.npz"
 LABELS = ("gender", "age", "muscle", "weight", "height", "proportions")
 INT16_COMPONENTS = 16

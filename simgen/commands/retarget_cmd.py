@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from pedrec.atomic import atomic_write_json
+from simgen.humanoid.bodies import Body, body_model, body_model_names
 
 
 def add_clip_arguments(p: argparse.ArgumentParser) -> None:
@@ -18,7 +19,7 @@ def add_clip_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--body-model",
-        choices=("anny", "lofted"),
+        choices=body_model_names(),
         default="anny",
         help="body model of the humanoid (default anny; lofted is the cheap baseline)",
     )
@@ -28,15 +29,10 @@ def add_clip_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of a builtin:NAME procedural motion")
 
 
-def body_for(seed: int | None, model: str = "anny") -> object:
-    """The body of a seed (None: the standard body) for a body model."""
-    if model == "anny":
-        from simgen.humanoid.bodies.anny import AnnyBody, sample_anny_body
-
-        return AnnyBody() if seed is None else sample_anny_body(seed)
-    from simgen.humanoid.body import BodyParams, sample_body
-
-    return BodyParams() if seed is None else sample_body(seed)
+def body_for(seed: int | None, model: str = "anny") -> Body:
+    """The body of a seed (None: the model's standard body) for a body model."""
+    m = body_model(model)
+    return m.default() if seed is None else m.sample_body(seed)
 
 
 def solve_clip(args: argparse.Namespace) -> object:

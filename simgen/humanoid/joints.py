@@ -117,6 +117,36 @@ DEFAULT_JOINT_LIMITS: dict[str, tuple[float, float]] = {
 SIDES: tuple[str, str] = ("left", "right")
 
 
+def validate_joint_limits(limits: dict[str, tuple[float, float]], owner: str) -> None:
+    """Raise ValueError naming ``<owner>.joint_limits`` and the hinge when the limit table is incomplete or bad."""
+    unknown = sorted(set(limits) - set(DEFAULT_JOINT_LIMITS))
+    if unknown:
+        known = sorted(DEFAULT_JOINT_LIMITS)
+        raise ValueError(f"{owner}.joint_limits: unknown hinge name(s) {unknown}; known: {known}")
+    missing = sorted(set(DEFAULT_JOINT_LIMITS) - set(limits))
+    if missing:
+        raise ValueError(f"{owner}.joint_limits: missing hinge name(s) {missing}")
+    for name, limit in limits.items():
+        try:
+            lo, hi = (float(v) for v in limit)
+        except (TypeError, ValueError):
+            raise ValueError(f"{owner}.joint_limits[{name!r}] must be a (lower, upper) pair, got {limit!r}") from None
+        if not (-180.0 <= lo < hi <= 180.0):
+            raise ValueError(f"{owner}.joint_limits[{name!r}]=({lo}, {hi}) needs -180 <= lower < upper <= 180")
+        if not lo <= 0.0 <= hi:
+            raise ValueError(f"{owner}.joint_limits[{name!r}]=({lo}, {hi}) must contain the rest angle 0")
+
+
+def sample_joint_limits(rng: np.random.Generator, child: bool) -> dict[str, tuple[float, float]]:
+    """The default limits widened or narrowed by one random flexibility (0.85-1.1, 8% more for a child), each
+    within [-180, 180] degrees; draws one number from ``rng``."""
+    flex = float(rng.uniform(0.85, 1.1)) * (1.08 if child else 1.0)
+    return {
+        k: (max(-180.0, lo * flex) if lo < 0 else lo, min(180.0, hi * flex) if hi > 0 else hi)
+        for k, (lo, hi) in DEFAULT_JOINT_LIMITS.items()
+    }
+
+
 def _mirror(axis: tuple[float, float, float]) -> tuple[float, float, float]:
     # Mirroring across the sagittal (x-z) plane maps a rotation axis a to (-a_x, a_y, -a_z).
     return (-axis[0] + 0.0, axis[1], -axis[2] + 0.0)

@@ -3,8 +3,8 @@
 One actor is a body tree rooted at ``pelvis`` (free joint ``root``) with the hinges of
 ``simgen.humanoid.joints`` (qpos layout documented there), the PedRec sites ``pedrec_<joint>`` (group 4, hidden)
 and collision geoms (group 3, hidden) carrying the masses, which collide with the floor (contype 1) but not with
-each other. Its visual surface comes from the body model: ``BodyParams`` gives the lofted body (one rigid mesh per
-segment), ``AnnyBody`` a skinned Anny mesh (``simgen.humanoid.bodies.anny``). Visuals are massless and
+each other. Its visual surface comes from the body's model (the registry ``simgen.humanoid.bodies``: the lofted body
+has one rigid mesh per segment, an Anny body a skinned mesh). Visuals are massless and
 collision-free; a person's own surface is in geom/skin group 1, what it carries in group 2.
 
 Several actors go into one scene with ``add_actor`` (MjSpec.attach with a name prefix such as ``p0/``).
@@ -14,8 +14,7 @@ from __future__ import annotations
 
 import math
 
-from simgen.humanoid.bodies import Body, add_visuals, skeleton_of
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies import Body, add_visuals, default_body, skeleton_of
 from simgen.humanoid.skeleton import (  # noqa: F401  (re-exported: the group constants of a humanoid model)
     COLLISION_GROUP,
     LOOSE_GROUP,
@@ -35,7 +34,7 @@ def actor_spec(body: Body | None = None, appearance: object | None = None, visua
     """
     import mujoco
 
-    body = body if body is not None else BodyParams()
+    body = body if body is not None else default_body()
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
     spec.modelname = "humanoid"

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from pedrec.atomic import atomic_write
-from simgen.humanoid.bodies import Body
+from simgen.humanoid.bodies import Body, model_of
 from simgen.retarget.trajectory import Trajectory
 
 #: Camera azimuth relative to the mean facing direction: in front of the person, 50 degrees to their left.
@@ -41,9 +41,6 @@ def render_sheet(
     import cv2
     import mujoco
 
-    from simgen.humanoid.appearance import sample_appearance
-    from simgen.humanoid.bodies.looks_adapter import sample_look
-    from simgen.humanoid.body import BodyParams
     from simgen.humanoid.joints import actor_qpos_slice
     from simgen.humanoid.mjcf import add_actor, scene_spec
 
@@ -52,7 +49,7 @@ def render_sheet(
     if camera not in ("track", "fixed"):
         raise ValueError(f"camera must be 'track' or 'fixed', got {camera!r}")
     scene = scene_spec(floor=True)
-    look = sample_appearance(appearance_seed) if isinstance(body, BodyParams) else sample_look(appearance_seed)
+    look = model_of(body).sample_appearance(appearance_seed, None)  # drawn from the seed alone
     add_actor(scene, body, look, prefix="p0/")
     model = scene.compile()
     data = mujoco.MjData(model)

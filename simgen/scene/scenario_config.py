@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Literal
 
 from pedrec.config import load_config
+from simgen.humanoid.bodies import BODY_MODELS
 
 SCENES_DIR = Path(__file__).resolve().parents[2] / "scenes"
 Range = tuple[float, float]
@@ -174,9 +175,13 @@ class SensorConfig:
 
 @dataclass
 class HumanoidConfig:
-    # anny: skinned, textured Anny/MakeHuman bodies (simgen.humanoid.bodies.anny); lofted: the cheap baseline of
-    # one rigid lofted mesh per segment (simgen.humanoid.bodies.lofted)
-    body_model: Literal["anny", "lofted"] = "anny"
+    # a registered body model (simgen.humanoid.bodies.BODY_MODELS): anny, skinned and textured Anny/MakeHuman
+    # bodies; lofted, the cheap baseline of one rigid lofted mesh per segment
+    body_model: str = "anny"
+
+    def validate(self) -> None:
+        if self.body_model not in BODY_MODELS:
+            raise ValueError(f"body_model: must be one of {list(BODY_MODELS)}, got {self.body_model!r}")
 
 
 @dataclass

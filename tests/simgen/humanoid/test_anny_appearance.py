@@ -9,10 +9,10 @@ import mujoco
 import numpy as np
 import pytest
 
+import simgen.humanoid.looks.mesh as mm
 from pedrec.skeleton import JOINT_INDEX
-from simgen.humanoid.appearance import Appearance, Garment
-from simgen.humanoid.bodies import looks_adapter
-from simgen.humanoid.bodies.anny import AnnyBody, build_anny
+from simgen.humanoid.bodies.anny import AnnyBody, build_anny, looks_adapter, mujoco_skins
+from simgen.humanoid.bodies.lofted.appearance import Appearance, Garment
 from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import HINGE_NAMES, hinge_qpos_addresses
 from simgen.humanoid.mjcf import add_actor, scene_spec
@@ -62,7 +62,7 @@ def dressed():
         StandInAccessory("backpack", bag_v, bag_f, (0.1, 0.3, 0.1), None, None, ("upper_back", "lower_back")),
     ]
     mp = pytest.MonkeyPatch()
-    mp.setattr(looks_adapter, "accessories", lambda appearance, mesh: accessories)
+    mp.setattr(mujoco_skins, "accessories", lambda appearance, mesh: accessories)
     scene = scene_spec()
     add_actor(scene, body, Appearance(), prefix=P)
     scene.worldbody.add_camera(name="back", pos=[-3.0, 0.0, 1.1], xyaxes=[0, -1, 0, 0, 0, 1], fovy=45.0)
@@ -144,7 +144,6 @@ def test_fallback_texture_paints_regions_in_their_colours():
     tex = looks_adapter.paint(app, mesh)
     assert tex.shape[2] == 3 and tex.dtype == np.uint8
     size = tex.shape[0]
-    mm = looks_adapter.mesh_module()
 
     def colour_at(region: str) -> np.ndarray:
         sel = mesh.region[mesh.faces[:, 0]] == mm.REGION_INDEX[region]

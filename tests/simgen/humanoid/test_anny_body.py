@@ -15,18 +15,14 @@ import pytest
 import torch  # noqa: I001
 from anny.skinning.skinning import dense_bone_weights, dense_linear_blend_skinning
 
+import simgen.humanoid.looks.mesh as mm
 from pedrec.skeleton import JOINT_INDEX, JOINT_NAMES
 from simgen.humanoid.bodies import body_from_dict, body_to_dict
-from simgen.humanoid.bodies.anny import (
-    ANNY_TO_SKELETON,
-    AnnyBody,
-    _build_cached,
-    build_anny,
-    sample_anny_body,
-    winding_number,
-)
-from simgen.humanoid.bodies.anny_basis import PHENOTYPES, load_basis
-from simgen.humanoid.bodies.looks_adapter import mesh_module
+from simgen.humanoid.bodies.anny import AnnyBody, build_anny, sample_anny_body
+from simgen.humanoid.bodies.anny.basis import PHENOTYPES, load_basis
+from simgen.humanoid.bodies.anny.build import _build_cached
+from simgen.humanoid.bodies.anny.skeleton_fit import winding_number
+from simgen.humanoid.bodies.anny.topology import ANNY_TO_SKELETON
 from simgen.humanoid.frames import pedrec_joints_world
 from simgen.humanoid.joints import HINGE_NAMES, hinge_qpos_addresses
 from simgen.humanoid.mjcf import COLLISION_GROUP, add_actor, build_model, scene_spec
@@ -89,7 +85,7 @@ def _mujoco_skin(model, data):
 
 def _mesh_vertex_of_skin_vertex(model) -> np.ndarray:
     """Mesh (Anny) vertex index of every skin vertex of the model's body skins (the split UV-seam copies)."""
-    from simgen.humanoid.bodies.skin import part_topology
+    from simgen.humanoid.bodies.anny.mujoco_skins import part_topology
 
     out = np.full(model.nskinvert, -1)
     for part in part_topology():
@@ -139,7 +135,7 @@ def test_skinning_equals_annys_own_linear_blend_skinning(bodies, name):
 
 
 def _bone_body(label):
-    from simgen.humanoid.bodies.anny import bone_body
+    from simgen.humanoid.bodies.anny.topology import bone_body
 
     return bone_body(label)
 
@@ -290,7 +286,6 @@ def test_bad_phenotype_is_a_one_line_error(kw, message):
 
 
 def test_body_mesh_has_every_region_and_landmark(bodies):
-    mm = mesh_module()
     mesh = build_anny(bodies["default"]).body_mesh
     mm.validate_body_mesh(mesh)
     present = {mm.REGIONS[r] for r in np.unique(mesh.region)}

@@ -4,10 +4,16 @@ import mujoco
 import numpy as np
 import pytest
 
-from simgen.humanoid.appearance import Appearance, Garment, garment_texcoords, part_regions, sample_appearance
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies.lofted.appearance import (
+    Appearance,
+    Garment,
+    garment_texcoords,
+    part_regions,
+    sample_appearance,
+)
+from simgen.humanoid.bodies.lofted.loft import loft
+from simgen.humanoid.bodies.lofted.params import BodyParams
 from simgen.humanoid.frames import actor_geom_ids
-from simgen.humanoid.meshes import loft
 from simgen.humanoid.mjcf import VISUAL_GROUP, build_model
 
 P = "person/"

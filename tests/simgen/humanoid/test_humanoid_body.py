@@ -3,7 +3,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from simgen.humanoid.body import PARAM_RANGES, BodyParams, body_to_dict, dimensions, sample_body
+from simgen.humanoid.bodies.lofted.params import PARAM_RANGES, BodyParams, dimensions, params_to_dict, sample_body
 from simgen.humanoid.joints import DEFAULT_JOINT_LIMITS
 
 
@@ -77,7 +77,7 @@ def test_sample_body_is_deterministic_and_varied():
             assert lo <= getattr(b, name) <= hi
 
 
-def test_body_to_dict_is_plain_data():
-    d = body_to_dict(BodyParams())
+def test_params_to_dict_is_plain_data():
+    d = params_to_dict(BodyParams())
     assert d["height"] == 1.75
     assert d["joint_limits"]["knee_flex"] == [-5.0, 150.0]

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from pedrec.skeleton import JOINT_INDEX
-from simgen.humanoid.body import sample_body
+from simgen.humanoid.bodies.lofted.params import sample_body
 from simgen.humanoid.frames import body_forward, body_up, head_forward, head_up, pedrec_joints_world
 from simgen.humanoid.joints import HINGE_NAMES, hinge_qpos_addresses
 from simgen.humanoid.mjcf import add_actor, build_model, scene_spec

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from simgen.humanoid.meshes import limb, loft, mesh_volume
+from simgen.humanoid.bodies.lofted.loft import limb, loft, mesh_volume
 
 
 def _edges_closed(faces: np.ndarray, vertices: np.ndarray) -> bool:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pedrec.skeleton import JOINT_INDEX, JOINT_NAMES
-from simgen.humanoid.body import BodyParams, dimensions, sample_body
+from simgen.humanoid.bodies.lofted.params import BodyParams, dimensions, sample_body
 from simgen.humanoid.frames import actor_geom_ids, pedrec_joints_world
 from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, NUM_HINGES, actor_qpos_slice, hinge_qpos_addresses
 from simgen.humanoid.mjcf import COLLISION_GROUP, VISUAL_GROUP, add_actor, build_model, humanoid_xml, scene_spec

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from pedrec.skeleton import NUM_JOINTS
-from simgen.humanoid.appearance import Appearance, Garment, sample_appearance
-from simgen.humanoid.body import BodyParams, sample_body
+from simgen.humanoid.bodies.lofted.appearance import Appearance, Garment, sample_appearance
+from simgen.humanoid.bodies.lofted.params import BodyParams, sample_body
 from simgen.humanoid.frames import actor_geom_ids, pedrec_joints_world
 from simgen.humanoid.mjcf import add_actor, scene_spec
 

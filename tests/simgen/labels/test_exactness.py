@@ -9,10 +9,7 @@ import pytest
 from pedrec.geometry import angular_error, body_phi_from_joints, project
 from pedrec.skeleton import JOINT_INDEX, NUM_JOINTS
 from simgen.episode import CAMERA_NAME, ActorPlan, EpisodePlan, actor_infos, build_scene, pose_frame
-from simgen.humanoid.appearance import sample_appearance
-from simgen.humanoid.bodies.anny import sample_anny_body
-from simgen.humanoid.bodies.looks_adapter import sample_look
-from simgen.humanoid.body import sample_body
+from simgen.humanoid.bodies import body_model as body_model_entry
 from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, actor_qpos_slice
 from simgen.labels.labeler import LabelSettings, label_actor, owner_maps
@@ -24,11 +21,9 @@ from simgen.scene.camera import CameraPose, look_at, xmat_to_quat
 from simgen.scene.world import EnvironmentParams, Prop
 
 W, H = 640, 480
-SAMPLERS = {"lofted": sample_body, "anny": sample_anny_body}
-LOOKS = {"lofted": sample_appearance, "anny": sample_look}  # with simgen.humanoid.looks: hair, hats, bags too
 
 
-@pytest.fixture(params=sorted(SAMPLERS))
+@pytest.fixture(params=["anny", "lofted"])  # Anny with simgen.humanoid.looks: hair, hats, bags too
 def body_model(request):
     return request.param
 
@@ -38,8 +33,8 @@ def _plan(env, n_actors, frames, placer, cam_fn, body_model="lofted"):
         ActorPlan(
             f"p{k}/",
             k,
-            SAMPLERS[body_model](k + 3),
-            LOOKS[body_model](k),
+            body_model_entry(body_model).sample_body(k + 3),
+            body_model_entry(body_model).sample_appearance(k, None),
             np.zeros((frames, ACTOR_NQ)),
             ["stand"] * frames,
             k,
@@ -164,7 +159,7 @@ def test_occlusion_flags_agree_with_ray_test(body_model):
     env = EnvironmentParams(layout="street", props=props, shadows=False)
     frames = 8
     rng = np.random.default_rng(0)
-    limits = sample_body(0).joint_limits
+    limits = body_model_entry("lofted").sample_body(0).joint_limits
 
     def placer(k, t, q):
         q[0] = -1.6 + 1.1 * k + 0.35 * t

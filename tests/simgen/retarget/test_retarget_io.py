@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from simgen.humanoid.body import BodyParams
+from simgen.humanoid.bodies.lofted.params import BodyParams
 from simgen.humanoid.joints import ACTOR_NQ
 from simgen.retarget import REPORT_KEYS, Trajectory, retarget_clip
 from simgen.retarget.ground import ground_offsets

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from simgen.humanoid.bodies.anny import AnnyBody, sample_anny_body
-from simgen.humanoid.body import BodyParams, sample_body
+from simgen.humanoid.bodies.lofted.params import BodyParams, sample_body
 from simgen.humanoid.joints import ACTOR_NQ
 from simgen.retarget import REPORT_KEYS, retarget_clip
 

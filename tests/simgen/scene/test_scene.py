@@ -6,7 +6,7 @@ import pytest
 
 from pedrec.config import ConfigError
 from simgen.humanoid.bodies.anny import sample_anny_body
-from simgen.humanoid.body import sample_body
+from simgen.humanoid.bodies.lofted.params import sample_body
 from simgen.humanoid.frames import body_forward
 from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import COLLISION_GROUP, build_model

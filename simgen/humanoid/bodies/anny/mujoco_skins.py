@@ -13,8 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from simgen.humanoid.bodies.anny import AnnyBuild, _topology
-from simgen.humanoid.bodies.anny_basis import load_basis
+from simgen.humanoid.bodies.anny.basis import load_basis
+from simgen.humanoid.bodies.anny.body import AnnyBody
+from simgen.humanoid.bodies.anny.build import AnnyBuild, build_anny
+from simgen.humanoid.bodies.anny.looks_adapter import accessories, paint
+from simgen.humanoid.bodies.anny.topology import topology
+from simgen.humanoid.looks.mesh import REGION_INDEX
 from simgen.humanoid.skeleton import BODY_NAMES, LOOSE_GROUP, VISUAL_GROUP
 
 #: Accessories (by the first word of their name) a person carries rather than wears: their pixels are the person's
@@ -37,7 +41,7 @@ class PartTopology:
 def part_topology() -> tuple[PartTopology, ...]:
     """The per-body split of Anny's triangles (phenotype-independent), with UV seams split."""
     basis = load_basis()
-    topo = _topology()
+    topo = topology()
     nv = basis.num_vertices
     dense = np.zeros((nv, len(BODY_NAMES)))
     np.put_along_axis(dense, topo["weight_body"], topo["weights"], axis=1)
@@ -109,8 +113,6 @@ def add_texture(spec: object, name: str, image: np.ndarray) -> str:
 
 def add_body_skins(spec: object, build: AnnyBuild, appearance: object | None, group: int = VISUAL_GROUP) -> None:
     """The body's skins with its painted texture, and the appearance's accessories (hair, hats, bags)."""
-    from simgen.humanoid.bodies.looks_adapter import accessories, paint
-
     uv = load_basis().uv
     material = add_texture(spec, "body", paint(appearance, build.body_mesh))
     for part in part_topology():
@@ -136,9 +138,7 @@ def add_accessory(spec: object, build: AnnyBuild, acc: object, index: int) -> No
     from scipy.spatial import cKDTree
 
     mesh = build.body_mesh
-    from simgen.humanoid.bodies.looks_adapter import mesh_module
-
-    regions = [mesh_module().REGION_INDEX[r] for r in acc.skin]  # type: ignore[attr-defined]
+    regions = [REGION_INDEX[r] for r in acc.skin]  # type: ignore[attr-defined]
     candidates = np.flatnonzero(np.isin(mesh.region, regions))  # type: ignore[attr-defined]
     if candidates.size == 0:
         raise ValueError(f"accessory {acc.name!r}: no body vertices in regions {acc.skin}")  # type: ignore[attr-defined]
@@ -177,3 +177,9 @@ def add_accessory(spec: object, build: AnnyBuild, acc: object, index: int) -> No
     loose = acc.name.split("_")[0] in LOOSE_ACCESSORIES  # type: ignore[attr-defined]
     group = LOOSE_GROUP if loose or not getattr(acc, "occludes", True) else VISUAL_GROUP
     add_skin(spec, f"skin_{name}", build, bind, acc.faces, w, order, material, group, texcoord)  # type: ignore[attr-defined]
+
+
+def add_anny_visuals(spec: object, bodies: dict[str, object], body: AnnyBody, appearance: object | None) -> None:
+    """Skins (one per skeleton body), texture and material of an Anny body, plus the look's accessories (a Look;
+    a lofted ``Appearance`` or None paints flat colours)."""
+    add_body_skins(spec, build_anny(body), appearance, VISUAL_GROUP)

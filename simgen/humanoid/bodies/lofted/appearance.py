@@ -177,6 +177,11 @@ def sample_appearance(seed: int | np.random.Generator) -> Appearance:
     )
 
 
+def lofted_appearance(seed: int, body: object | None = None) -> Appearance:
+    """The registry's appearance of a seed (``sample_appearance``); a lofted appearance does not depend on the body."""
+    return sample_appearance(seed)
+
+
 def garment_texcoords(garment: Garment, vertices: np.ndarray, around_u: np.ndarray, rest_z: float) -> np.ndarray:
     """Texture coordinates (N, 2) of a lofted part for a patterned garment.
 

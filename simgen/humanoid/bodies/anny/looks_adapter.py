@@ -1,61 +1,46 @@
 """The one place where Anny bodies meet their appearance: a ``simgen.humanoid.looks`` Look (the default), or a
 lofted body's ``Appearance`` painted as flat colours per body region (a cheap, plain fallback).
 
-``sample_look(seed, body)``, ``paint(appearance, mesh)`` and ``accessories(appearance, mesh)`` are what the Anny
-provider and the scenario planners call.
+``anny_look(seed, body)``, ``paint(appearance, mesh)`` and ``accessories(appearance, mesh)`` are what the Anny
+provider and its registry entry (``simgen.humanoid.bodies``) call.
 """
 
 from __future__ import annotations
 
 import functools
-from types import ModuleType
 
 import numpy as np
 
-from simgen.humanoid.appearance import Appearance
+from simgen.humanoid import looks
+from simgen.humanoid.bodies.anny.body import AnnyBody, age_years
+from simgen.humanoid.bodies.lofted.appearance import Appearance
+from simgen.humanoid.looks.mesh import REGIONS, BodyMesh
 
 
-def looks() -> ModuleType:
-    """The looks package (sample_look, paint_texture, accessories)."""
-    import simgen.humanoid.looks as mod
-
-    return mod
-
-
-def mesh_module() -> ModuleType:
-    """The module that defines BodyMesh and REGIONS."""
-    import simgen.humanoid.looks.mesh as mod
-
-    return mod
-
-
-def sample_look(seed: int, body: object | None = None) -> object:
-    """The Look of an appearance seed; for an ``AnnyBody`` it fits the body's age and sex (a child gets a child's
+def anny_look(seed: int, body: AnnyBody | None = None) -> looks.Look:
+    """The Look of an appearance seed; with a body it fits the body's age and sex (a child gets a child's
     clothes), otherwise those are drawn from the seed too."""
-    from simgen.humanoid.bodies.anny import AnnyBody, age_years
-
-    if isinstance(body, AnnyBody):
-        return looks().sample_look(seed, age_years=age_years(body.age), femininity=float(body.gender))
-    return looks().sample_look(seed)
+    if body is None:
+        return looks.sample_look(seed)
+    return looks.sample_look(seed, age_years=age_years(body.age), femininity=float(body.gender))
 
 
-def appearance_to_dict(appearance: object) -> dict:
-    if isinstance(appearance, Appearance):
-        return appearance.to_dict()
-    return looks().look_to_dict(appearance)
+def _is_look(appearance: object | None) -> bool:
+    """A looks Look (painted and dressed), as opposed to the fallback: a lofted Appearance or none."""
+    return appearance is not None and not isinstance(appearance, Appearance)
 
 
-def paint(appearance: object | None, mesh: object, size: int = 1024) -> np.ndarray:
+def paint(appearance: object | None, mesh: BodyMesh, size: int = 1024) -> np.ndarray:
     """(size, size, 3) uint8 texture in UV space (row 0 = v = 1) for the body surface ``mesh`` (a BodyMesh)."""
-    if appearance is not None and not isinstance(appearance, Appearance):
-        return looks().paint_texture(appearance, mesh, size)
-    return flat_texture(appearance if isinstance(appearance, Appearance) else Appearance(), mesh, min(size, 512))
+    if _is_look(appearance):
+        return looks.paint_texture(appearance, mesh, size)
+    return flat_texture(appearance if appearance is not None else Appearance(), mesh, min(size, 512))
 
 
-def accessories(appearance: object | None, mesh: object) -> list:
+def accessories(appearance: object | None, mesh: BodyMesh) -> list:
     """Hair, hats, bags of a look (empty for the fallback appearance, which paints hair on the scalp)."""
-    if appearance is not None and not isinstance(appearance, Appearance):
-        return list(looks().accessories(appearance, mesh))
+    if _is_look(appearance):
+        return list(looks.accessories(appearance, mesh))
     return []
 
 
@@ -92,11 +77,11 @@ def region_colours(app: Appearance) -> dict[str, tuple[float, float, float]]:
 
 
 def _classes() -> tuple[str, ...]:
-    return (*mesh_module().REGIONS, _HAIR, _IRIS)
+    return (*REGIONS, _HAIR, _IRIS)
 
 
 @functools.lru_cache(maxsize=8)
-def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
+def paint_classes(mesh: BodyMesh, size: int = 512) -> np.ndarray:
     """(size, size) uint8 paint class per texel (index into REGIONS + hair, iris; 255 where unused), row 0 =
     v = 1: each triangle takes the class of its region, the scalp above the ears is hair, the front of the eyes
     iris. Computed once per body surface."""
@@ -104,8 +89,8 @@ def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
 
     classes = _classes()
     ri = {name: i for i, name in enumerate(classes)}
-    v, f, lm = mesh.vertices, mesh.faces, mesh.landmarks  # type: ignore[attr-defined]
-    cls = mesh.region[f[:, 0]].astype(np.int64)  # type: ignore[attr-defined]
+    v, f, lm = mesh.vertices, mesh.faces, mesh.landmarks
+    cls = mesh.region[f[:, 0]].astype(np.int64)
     centre = v[f].mean(axis=1)
     hs = max(float(lm["head_top"][2] - lm["chin"][2]) / 0.23, 0.3)  # head size (1 for an adult)
     ear = 0.5 * (lm["left_ear"] + lm["right_ear"])
@@ -116,7 +101,7 @@ def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
     cls[head & hair] = ri[_HAIR]
     # Anny's eyes: a cornea shell over the eyeball whose UVs shrink to a spot, so a texture cannot draw a pupil on
     # it; the front (the cornea, within 40 degrees of the gaze) takes the iris colour, the rest is white
-    eye_vertex = mesh.region == ri["eyes"]  # type: ignore[attr-defined]
+    eye_vertex = mesh.region == ri["eyes"]
     for side, sign in (("left", 1.0), ("right", -1.0)):
         ball = eye_vertex & (sign * v[:, 1] > 0)
         if not ball.any():
@@ -127,8 +112,8 @@ def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
         cos = (d @ gaze) / np.maximum(np.linalg.norm(d, axis=1) * np.linalg.norm(gaze), 1e-12)
         cls[(cls == ri["eyes"]) & (sign * centre[:, 1] > 0) & (cos > np.cos(np.radians(40.0)))] = ri[_IRIS]
     img = np.full((size, size), 255, np.uint8)
-    px = np.stack([mesh.uv[:, 0] * size, (1.0 - mesh.uv[:, 1]) * size], axis=-1)  # type: ignore[attr-defined]
-    tri = np.round(px[mesh.face_uv] * 4).astype(np.int32)  # type: ignore[attr-defined]  # 2 sub-pixel bits
+    px = np.stack([mesh.uv[:, 0] * size, (1.0 - mesh.uv[:, 1]) * size], axis=-1)
+    tri = np.round(px[mesh.face_uv] * 4).astype(np.int32)  # 2 sub-pixel bits
     for c in range(len(classes)):
         sel = list(tri[cls == c])
         if sel:
@@ -141,7 +126,7 @@ def paint_classes(mesh: object, size: int = 512) -> np.ndarray:
     return img
 
 
-def flat_texture(app: Appearance, mesh: object, size: int = 512) -> np.ndarray:
+def flat_texture(app: Appearance, mesh: BodyMesh, size: int = 512) -> np.ndarray:
     """The fallback texture: every paint class of ``mesh`` (``paint_classes``) in its flat colour."""
     colours = region_colours(app)
     lut = np.zeros((256, 3), np.uint8)

@@ -115,12 +115,6 @@ def limb(
     return loft(np.array(rings), axis="-z", n_around=n_around)
 
 
-def ellipsoid_rings(center_t: float, half_t: float, half_a: float, half_b: float, n: int = 8) -> np.ndarray:
-    """Rings of an ellipsoid (poles excluded) for ``loft``."""
-    ang = np.linspace(-np.pi / 2, np.pi / 2, n + 2)[1:-1]
-    return np.array([(center_t + half_t * np.sin(g), half_a * np.cos(g), half_b * np.cos(g), 0.0, 0.0) for g in ang])
-
-
 def mesh_volume(mesh: Mesh) -> float:
     """Signed volume (positive for outward-facing counter-clockwise faces)."""
     v = mesh.vertices[mesh.faces]

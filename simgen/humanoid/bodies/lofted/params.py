@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from simgen.humanoid.joints import DEFAULT_JOINT_LIMITS
+from simgen.humanoid.joints import DEFAULT_JOINT_LIMITS, sample_joint_limits, validate_joint_limits
 
 #: Allowed range of each scalar parameter (inclusive).
 PARAM_RANGES: dict[str, tuple[float, float]] = {
@@ -88,31 +88,19 @@ def validate_body(params: BodyParams) -> None:
     validate_joint_limits(params.joint_limits, "BodyParams")
 
 
-def validate_joint_limits(limits: dict[str, tuple[float, float]], owner: str) -> None:
-    """Raise ValueError naming ``<owner>.joint_limits`` and the hinge when the limit table is incomplete or bad."""
-    unknown = sorted(set(limits) - set(DEFAULT_JOINT_LIMITS))
-    if unknown:
-        known = sorted(DEFAULT_JOINT_LIMITS)
-        raise ValueError(f"{owner}.joint_limits: unknown hinge name(s) {unknown}; known: {known}")
-    missing = sorted(set(DEFAULT_JOINT_LIMITS) - set(limits))
-    if missing:
-        raise ValueError(f"{owner}.joint_limits: missing hinge name(s) {missing}")
-    for name, limit in limits.items():
-        try:
-            lo, hi = (float(v) for v in limit)
-        except (TypeError, ValueError):
-            raise ValueError(f"{owner}.joint_limits[{name!r}] must be a (lower, upper) pair, got {limit!r}") from None
-        if not (-180.0 <= lo < hi <= 180.0):
-            raise ValueError(f"{owner}.joint_limits[{name!r}]=({lo}, {hi}) needs -180 <= lower < upper <= 180")
-        if not lo <= 0.0 <= hi:
-            raise ValueError(f"{owner}.joint_limits[{name!r}]=({lo}, {hi}) must contain the rest angle 0")
-
-
-def body_to_dict(params: BodyParams) -> dict[str, object]:
-    """Plain-data form (for manifests): scalars plus joint limits as lists."""
+def params_to_dict(params: BodyParams) -> dict[str, object]:
+    """Plain-data form (for manifests): scalars plus joint limits as lists; ``params_from_dict`` reads it back."""
     out: dict[str, object] = {f.name: getattr(params, f.name) for f in fields(params) if f.name != "joint_limits"}
     out["joint_limits"] = {k: [float(a), float(b)] for k, (a, b) in sorted(params.joint_limits.items())}
     return out
+
+
+def params_from_dict(data: dict) -> BodyParams:
+    """The body written by ``params_to_dict``."""
+    d = dict(data)
+    if "joint_limits" in d:
+        d["joint_limits"] = {k: tuple(v) for k, v in d["joint_limits"].items()}
+    return BodyParams(**d)
 
 
 def sample_body(seed: int | np.random.Generator) -> BodyParams:
@@ -143,11 +131,7 @@ def sample_body(seed: int | np.random.Generator) -> BodyParams:
     neck = float(rng.uniform(0.042, 0.058))
     torso = float(np.clip(1.0 - leg - head - neck, 0.25, 0.35))
     leg = 1.0 - torso - head - neck  # the chain must add up to the height; leg absorbs the clip
-    flex = float(rng.uniform(0.85, 1.1)) * (1.08 if child else 1.0)
-    limits = {
-        k: (max(-180.0, lo * flex) if lo < 0 else lo, min(180.0, hi * flex) if hi > 0 else hi)
-        for k, (lo, hi) in DEFAULT_JOINT_LIMITS.items()
-    }
+    limits = sample_joint_limits(rng, child)
     return BodyParams(
         height=height,
         leg_ratio=leg,
