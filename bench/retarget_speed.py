@@ -30,10 +30,10 @@ def main(argv: list[str] | None = None) -> int:
 
     from pedrec.machine import environment_facts
     from simgen.humanoid.bodies.lofted.params import sample_body
+    from simgen.mocap.sources import open_clip
     from simgen.retarget import ik, retarget_clip
-    from simgen.retarget.clips import load_clip
 
-    clip = load_clip(args.clip)
+    clip = open_clip(args.clip)
     every = args.every or max(1, int(round(clip.fps / 30.0)))
     frames = np.arange(0, clip.num_frames, every)[: args.max_frames]
     body = sample_body(args.body_seed)

@@ -21,7 +21,7 @@ from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import add_actor
 from simgen.labels.labeler import ActorInfo, LabelSettings, actor_info, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners
-from simgen.labels.skins import SkinFrame
+from simgen.labels.skin_hits import SkinFrame
 from simgen.render.composite import Backdrop, composite_sky
 from simgen.render.effects import CameraEffects, apply_effects
 from simgen.render.flow import FlowField

@@ -20,7 +20,7 @@ from simgen.mocap.clip import Clip
 from simgen.mocap.procedural import MOTIONS
 from simgen.render.composite import PANORAMA_FOCAL, horizon_row, place_photo, warp_photo
 from simgen.render.effects import sample_effects
-from simgen.scene.actors import add_head_motion, find_clips, load_clip, place, retarget_frames
+from simgen.scene.actors import add_head_motion, find_clips, place, retarget_frames, scenario_clip
 from simgen.scene.camera import CameraPose, look_at
 from simgen.scene.lighting import apply_lighting, sample_lighting
 from simgen.scene.photos import load_photo_set, read_photo
@@ -127,7 +127,7 @@ def _motion_clip(
     """A clip for one actor: a mocap file (share `clip_share`) or a built-in motion; returns (clip, action)."""
     if clips and rng.random() < cfg.actors.clip_share:
         path = clips[int(rng.integers(0, len(clips)))]
-        return load_clip(str(path), cfg.fps), "mocap"
+        return scenario_clip(str(path), cfg.fps), "mocap"
     name = names[int(rng.integers(0, len(names)))]
     if name == "trip_fall":  # a walk that the caller turns into a fall (_trip_and_fall)
         return _procedural("walk", cfg, rng), "trip_fall"

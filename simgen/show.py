@@ -20,7 +20,7 @@ from pedrec.dataset.imageio import encode_image
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import project
 from pedrec.skeleton import JOINT_COLORS, JOINT_INDEX, LIMB_COLORS, LIMBS, ROOT_JOINT
-from simgen.export.common import open_dataset
+from simgen.export.common import open_reader
 
 BODY_ARROW_MM = 600.0
 HEAD_ARROW_MM = 350.0
@@ -217,7 +217,7 @@ def render_record_frame(reader: DatasetReader, index: int, scale: float = 1.0) -
 def show(root: str | os.PathLike, index: int, out: str | os.PathLike, scale: float = 1.0) -> Path:
     """Draw the frame of record `index` of the dataset at `root` and write it as PNG `out` (atomically)."""
     out = check_output_file(out, "image")
-    reader = open_dataset(root)
+    reader = open_reader(root)
     try:
         img = render_record_frame(reader, index, scale)
     finally:

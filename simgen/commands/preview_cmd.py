@@ -30,7 +30,8 @@ def run(args: argparse.Namespace) -> int:
     if args.frames < 1 or args.cols < 1:
         raise ValueError("--frames and --cols must be >= 1")
     configure_backend()
-    from simgen.retarget.preview import render_sheet, write_png
+    from pedrec.draw import write_image
+    from simgen.retarget.preview import render_sheet
     from simgen.retarget.trajectory import Trajectory
 
     if str(args.clip).endswith(".npz"):
@@ -42,6 +43,6 @@ def run(args: argparse.Namespace) -> int:
     sheet = render_sheet(
         traj, body, n_frames=args.frames, cols=args.cols, appearance_seed=args.appearance_seed, camera=args.camera
     )
-    write_png(sheet, args.out)
+    write_image(args.out, sheet)
     print(f"{args.clip}: {min(args.frames, len(traj))} frames -> {args.out} ({sheet.shape[1]}x{sheet.shape[0]})")
     return 0

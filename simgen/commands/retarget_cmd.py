@@ -39,10 +39,10 @@ def solve_clip(args: argparse.Namespace) -> object:
     """Load args.clip and retarget it as the shared options say; returns the Trajectory."""
     import numpy as np
 
+    from simgen.mocap.sources import open_clip
     from simgen.retarget import retarget_clip
-    from simgen.retarget.clips import load_clip
 
-    clip = load_clip(args.clip, asf=args.asf, seed=args.seed)
+    clip = open_clip(args.clip, asf=args.asf, seed=args.seed)
     every = args.every if args.every is not None else max(1, int(round(clip.fps / 30.0)))
     if every < 1:
         raise ValueError(f"--every must be >= 1, got {every}")

@@ -20,7 +20,7 @@ from pedrec.atomic import atomic_dir, atomic_write, check_output_dir, check_outp
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import phi_to_mebow
 from pedrec.skeleton import COCO17_NAMES, COCO17_TO_PEDREC, JOINT_INDEX, JOINT_NAMES, LIMBS
-from simgen.export.common import frame_locations, image_extension, open_dataset
+from simgen.export.common import frame_locations, image_extension, open_reader
 
 #: The COCO person skeleton (limbs between keypoints), by name; written 1-based as COCO does.
 COCO_SKELETON_NAMES: tuple[tuple[str, str], ...] = (
@@ -209,7 +209,7 @@ def export_coco(
         check_output_file(out, "COCO JSON")
     if images_dir is not None and write_images:
         check_output_dir(images_dir, "image folder")
-    reader = open_dataset(root)
+    reader = open_reader(root)
     try:
         if reader.num_frames == 0:
             raise ValueError(f"{reader.root}: the dataset has no frames; nothing to export")

@@ -10,7 +10,7 @@ import numpy as np
 from pedrec.dataset.reader import DatasetReader
 
 
-def open_dataset(root: str | os.PathLike) -> DatasetReader:
+def open_reader(root: str | os.PathLike) -> DatasetReader:
     """A reader for the dataset directory `root`; FileNotFoundError names a missing directory or manifest."""
     path = Path(root)
     if not path.is_dir():

@@ -29,7 +29,7 @@ from pedrec.atomic import check_output_file
 from pedrec.dataset.reader import DatasetReader
 from pedrec.geometry import MUJOCO_CAM_TO_PEDREC
 from pedrec.skeleton import JOINT_NAMES, LIMBS, NUM_JOINTS, ROOT_JOINT
-from simgen.export.common import open_dataset
+from simgen.export.common import open_reader
 
 DEFAULT_FPS = 30.0
 #: Sensor width the USD camera apertures are expressed on (a 36 mm full-frame back); only ratios matter.
@@ -133,7 +133,7 @@ def export_usd(root: str | os.PathLike, scene_id: int, out: str | os.PathLike) -
     from pxr import Gf, Sdf, Usd, UsdGeom, UsdSkel, Vt
 
     check_output_file(out, "USD stage")
-    reader = open_dataset(root)
+    reader = open_reader(root)
     try:
         frames = _scene_frames(reader, int(scene_id))
         fps = dataset_fps(reader.manifest, reader.root / "manifest.json")

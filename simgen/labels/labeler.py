@@ -21,7 +21,7 @@ import numpy as np
 from pedrec.geometry import direction_to_angles, project
 from pedrec.skeleton import JOINT_NAMES, NUM_JOINTS, ROOT_JOINT
 from simgen.labels.raycheck import RayTester, geom_owners
-from simgen.labels.skins import SkinFrame, skin_vertices
+from simgen.labels.skin_hits import SkinFrame, skin_vertices
 from simgen.labels.visibility import BACKGROUND, SCENERY, SURFACE_JOINTS, joint_visibility, visible_box
 from simgen.scene.camera import CameraPose
 

@@ -1,6 +1,6 @@
 """Exact per-joint occlusion by ray casting: settles joints on silhouette edges for the labeller, and serves as
 the independent cross-check of the depth/segmentation labels in the tests. Geoms are hit with mujoco.mj_ray,
-skins (which mj_ray does not see) with their skinned triangles (simgen.labels.skins)."""
+skins (which mj_ray does not see) with their skinned triangles (simgen.labels.skin_hits)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 
 from pedrec.geometry import project
-from simgen.labels.skins import SkinFrame, skin_vertices
+from simgen.labels.skin_hits import SkinFrame, skin_vertices
 from simgen.labels.visibility import BACKGROUND, SCENERY, JointVisibility, classify_joint
 from simgen.scene.camera import CameraPose
 

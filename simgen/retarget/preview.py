@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
-from pedrec.atomic import atomic_write
 from simgen.humanoid.bodies import Body, model_of
 from simgen.retarget.trajectory import Trajectory
 
@@ -32,7 +30,7 @@ def render_sheet(
     appearance_seed: int = 0,
     camera: str = "track",
 ) -> np.ndarray:
-    """The contact sheet as an (rows * H, cols * W, 3) uint8 BGR image; tile is (width, height) of one frame.
+    """The contact sheet as an (rows * H, cols * W, 3) uint8 RGB image; tile is (width, height) of one frame.
 
     camera "track" follows the pelvis (pose detail); "fixed" frames the whole path from one place, so the
     walking direction shows.
@@ -77,7 +75,7 @@ def render_sheet(
             if camera == "track":
                 cam.lookat[:] = [traj.qpos[i, 0], traj.qpos[i, 1], 0.5 * body.height]
             renderer.update_scene(data, camera=cam)
-            img = cv2.cvtColor(renderer.render(), cv2.COLOR_RGB2BGR)
+            img = renderer.render().copy()
             frame = int(traj.frames[i]) if traj.frames is not None else int(i)
             label = f"#{frame}  {traj.times[i]:.2f}s"
             cv2.putText(img, label, (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 2, cv2.LINE_AA)
@@ -87,15 +85,3 @@ def render_sheet(
     finally:
         renderer.close()
     return sheet
-
-
-def write_png(image: np.ndarray, path: str | Path) -> Path:
-    """Write a BGR image as PNG atomically."""
-    import cv2
-
-    path = Path(path)
-    ok, buf = cv2.imencode(".png", image)
-    if not ok:
-        raise RuntimeError(f"could not encode PNG for {path}")
-    atomic_write(path, buf.tobytes())
-    return path

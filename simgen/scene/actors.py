@@ -12,6 +12,7 @@ from simgen.humanoid.bodies import Body
 from simgen.humanoid.joints import HINGE_NAMES
 from simgen.mocap import quaternion as quat
 from simgen.mocap.clip import Clip
+from simgen.mocap.sources import read_clip_file
 
 CLIP_SUFFIXES = (".bvh", ".amc")
 RENDER_IK_STEPS = 2  # IK steps per rendered frame (warm-started from the previous one)
@@ -47,24 +48,10 @@ def find_clips(paths: list[str]) -> list[Path]:
 
 
 @functools.lru_cache(maxsize=32)
-def load_clip(path: str, fps: float) -> Clip:
-    """Read a BVH or ASF/AMC clip (the .asf beside an .amc: same stem prefix or the only one) at `fps`."""
-    p = Path(path)
-    if p.suffix.lower() == ".bvh":
-        from simgen.mocap.bvh import read_bvh
-
-        clip = read_bvh(p)
-    else:
-        from simgen.mocap.amc import read_amc
-
-        subject = p.stem.split("_")[0]
-        asf = p.with_name(f"{subject}.asf")
-        if not asf.is_file():
-            candidates = sorted(p.parent.glob("*.asf"))
-            if len(candidates) != 1:
-                raise FileNotFoundError(f"{p}: no matching .asf skeleton file ({asf.name}) beside it")
-            asf = candidates[0]
-        clip = read_amc(p, asf)
+def scenario_clip(path: str, fps: float) -> Clip:
+    """A scenario's BVH or ASF/AMC clip file (``simgen.mocap.sources.read_clip_file``) resampled to ``fps``; read
+    once per process."""
+    clip = read_clip_file(path)
     return clip.resample(fps) if abs(clip.fps - fps) > 1e-6 else clip
 
 

@@ -253,7 +253,7 @@ class OpenOptions:
     tud_split: str = "test"
 
 
-def open_dataset(spec: str, options: OpenOptions | None = None) -> DatasetLabels:
+def open_labels(spec: str, options: OpenOptions | None = None) -> DatasetLabels:
     """Labels of one dataset spec, ``[NAME=][KIND:]PATH[:IMAGES][,key=value...]`` as `pedrec eval` reads it
     (:mod:`pedrec.dataset.spec`; KIND guessed when absent), opened through :mod:`pedrec.dataset.kinds`.
 

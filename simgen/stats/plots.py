@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pedrec.atomic import atomic_path, atomic_write
+from pedrec.atomic import atomic_path
+from pedrec.draw import write_image
 from pedrec.skeleton import LIMB_COLORS, LIMBS
 from simgen.stats.labels import DatasetLabels
 
@@ -37,16 +38,6 @@ def save_figure(fig, path: str | os.PathLike) -> Path:
     finally:
         plt.close(fig)
     return path
-
-
-def write_png(rgb: np.ndarray, path: str | os.PathLike) -> Path:
-    """Write an RGB uint8 image as PNG atomically."""
-    import cv2
-
-    ok, buf = cv2.imencode(".png", cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2BGR))
-    if not ok:
-        raise ValueError(f"could not encode {path} as PNG")
-    return atomic_write(path, buf.tobytes())
 
 
 def _empty(ax, text: str = "no labels") -> None:
@@ -244,7 +235,8 @@ def thumbnail_grid(
     for k, tile in enumerate(tiles):
         r, c = divmod(k, cols)
         grid[r * size : (r + 1) * size, c * size : (c + 1) * size] = tile
-    return write_png(grid, path), len(tiles)
+    write_image(str(path), grid)
+    return Path(path), len(tiles)
 
 
 # --- comparison -------------------------------------------------------------------------------

@@ -18,7 +18,7 @@ from pathlib import Path
 from pedrec.atomic import atomic_dir, atomic_write, check_output_dir
 from simgen.stats import plots
 from simgen.stats.compute import SCALARS, compare, dataset_stats
-from simgen.stats.labels import DatasetLabels, OpenOptions, open_dataset
+from simgen.stats.labels import DatasetLabels, OpenOptions, open_labels
 
 SCHEMA = "simgen-stats/1"
 
@@ -270,5 +270,5 @@ def run_stats(
 ) -> dict:
     """Open each dataset spec ('[NAME=][KIND:]PATH') and write the report to `out_dir`."""
     check_output_dir(out_dir, "statistics folder")  # before any work
-    datasets = [open_dataset(s, options) for s in specs]
+    datasets = [open_labels(s, options) for s in specs]
     return write_report(datasets, out_dir, thumbnails=thumbnails, seed=seed)

@@ -6,8 +6,8 @@ texture; ``accessories(look, mesh)`` builds its hair, headwear, glasses, bags an
 """
 
 from simgen.humanoid.looks.accessory import Accessory
+from simgen.humanoid.looks.body_mesh import LANDMARKS, REGION_INDEX, REGIONS, BodyMesh
 from simgen.humanoid.looks.look import Look, look_from_dict, look_to_dict
-from simgen.humanoid.looks.mesh import LANDMARKS, REGION_INDEX, REGIONS, BodyMesh
 from simgen.humanoid.looks.paint import paint_texture
 from simgen.humanoid.looks.sample import sample_look
 from simgen.humanoid.looks.wear import accessories

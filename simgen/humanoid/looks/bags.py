@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from simgen.humanoid.looks.accessory import Accessory
+from simgen.humanoid.looks.body_mesh import BodyMesh
 from simgen.humanoid.looks.look import Bag
-from simgen.humanoid.looks.mesh import BodyMesh
 from simgen.humanoid.looks.shapes import blob, nearest_surface, ribbon, tube
 from simgen.humanoid.looks.uvraster import mesh_normals
 

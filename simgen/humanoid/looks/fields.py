@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from simgen.humanoid.looks.mesh import REGION_INDEX, BodyMesh
+from simgen.humanoid.looks.body_mesh import REGION_INDEX, BodyMesh
 from simgen.humanoid.looks.uvraster import TexelGeometry, mesh_normals, texel_geometry
 
 _R = REGION_INDEX

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from simgen.humanoid.looks.body_mesh import REGION_INDEX as R
+from simgen.humanoid.looks.complexion import _blend
 from simgen.humanoid.looks.fabric import Noise, fabric_colour, print_art
 from simgen.humanoid.looks.fields import ARM_REGIONS, LEG_REGIONS, TORSO, BodyFields
 from simgen.humanoid.looks.look import Bottom, Look, Shoes, Socks, Top
-from simgen.humanoid.looks.mesh import REGION_INDEX as R
-from simgen.humanoid.looks.skin import _blend
 
 ARMS = tuple(r for s in ARM_REGIONS.values() for r in s)
 LEGS = tuple(r for s in LEG_REGIONS.values() for r in s[:2])

@@ -13,10 +13,10 @@ import cv2
 import numpy as np
 
 from simgen.humanoid.looks.accessory import Accessory
+from simgen.humanoid.looks.body_mesh import BodyMesh
+from simgen.humanoid.looks.complexion import hair_cover
 from simgen.humanoid.looks.look import Hair
-from simgen.humanoid.looks.mesh import BodyMesh
 from simgen.humanoid.looks.shapes import CylinderMap, SphereMap, blob, double_sided, grid_faces, orient_outward, tube
-from simgen.humanoid.looks.skin import hair_cover
 
 THETA_MAX = 2.15  # polar angle (rad from the top) the cap grid reaches: below the ears
 

@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 
 from simgen.humanoid.looks.accessory import Accessory
+from simgen.humanoid.looks.complexion import _smoothstep
 from simgen.humanoid.looks.hair import Head, cap_surface, edge_taper
 from simgen.humanoid.looks.look import Headwear, Look
 from simgen.humanoid.looks.shapes import blob, double_sided, grid_faces, orient_outward, tube
-from simgen.humanoid.looks.skin import _smoothstep
 
 
 def _band_cover(head: Head, front: float, side: float, back: float):

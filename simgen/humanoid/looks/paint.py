@@ -12,12 +12,12 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from simgen.humanoid.looks.body_mesh import REGION_INDEX, BodyMesh
+from simgen.humanoid.looks.complexion import paint_eyes, paint_face, paint_scalp, paint_skin
 from simgen.humanoid.looks.fabric import Noise
 from simgen.humanoid.looks.fields import body_fields, eye_fields
 from simgen.humanoid.looks.garments import Ctx, paint_bottom, paint_shoes, paint_socks, paint_top
 from simgen.humanoid.looks.look import Look
-from simgen.humanoid.looks.mesh import REGION_INDEX, BodyMesh
-from simgen.humanoid.looks.skin import paint_eyes, paint_face, paint_scalp, paint_skin
 
 
 def paint_colours(look: Look, mesh: BodyMesh, work: int) -> tuple[np.ndarray, object]:

@@ -12,9 +12,9 @@ import cv2
 import numpy as np
 
 from simgen.humanoid.looks.accessory import Accessory
+from simgen.humanoid.looks.body_mesh import BodyMesh
 from simgen.humanoid.looks.fabric import fabric_image
 from simgen.humanoid.looks.look import Fabric, Top
-from simgen.humanoid.looks.mesh import BodyMesh
 from simgen.humanoid.looks.shapes import CylinderMap, double_sided, grid_faces, hull_radii
 
 LEG_SKIN = ("pelvis", "left_thigh", "right_thigh")

@@ -12,8 +12,8 @@ import cv2
 import numpy as np
 
 from simgen.humanoid.looks.accessory import Accessory
+from simgen.humanoid.looks.body_mesh import BodyMesh
 from simgen.humanoid.looks.look import Shoes
-from simgen.humanoid.looks.mesh import BodyMesh
 from simgen.humanoid.looks.shapes import grid_faces, hull_radii, orient_outward_tube
 
 SECTIONS, AROUND = 14, 14

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from simgen.humanoid.looks.mesh import BodyMesh
+from simgen.humanoid.looks.body_mesh import BodyMesh
 
 _SHIFT = 4  # sub-pixel bits for cv2.fillConvexPoly
 

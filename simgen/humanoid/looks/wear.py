@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from simgen.humanoid.looks.accessory import Accessory
 from simgen.humanoid.looks.bags import bag_parts
+from simgen.humanoid.looks.body_mesh import BodyMesh
 from simgen.humanoid.looks.hair import Head, hair_parts
 from simgen.humanoid.looks.headwear import glasses_parts, headwear_parts
 from simgen.humanoid.looks.look import Look
-from simgen.humanoid.looks.mesh import BodyMesh
 from simgen.humanoid.looks.shells import collar_shell, hood_shell, skirt_shell, trouser_legs
 from simgen.humanoid.looks.shoes import shoe_parts
 

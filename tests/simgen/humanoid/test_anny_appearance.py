@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-import simgen.humanoid.looks.mesh as mm
+import simgen.humanoid.looks.body_mesh as mm
 from pedrec.skeleton import JOINT_INDEX
 from simgen.humanoid.bodies.anny import AnnyBody, build_anny, looks_adapter, mujoco_skins
 from simgen.humanoid.bodies.lofted.appearance import Appearance, Garment
@@ -19,7 +19,7 @@ from simgen.humanoid.mjcf import add_actor, scene_spec
 from simgen.humanoid.skeleton import LOOSE_GROUP, VISUAL_GROUP
 from simgen.labels.labeler import LabelSettings, actor_info, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners
-from simgen.labels.skins import skin_vertices
+from simgen.labels.skin_hits import skin_vertices
 from simgen.scene.camera import CameraPose, look_at, xmat_to_quat
 
 P = "p/"

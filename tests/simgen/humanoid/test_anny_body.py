@@ -15,7 +15,7 @@ import pytest
 import torch  # noqa: I001
 from anny.skinning.skinning import dense_bone_weights, dense_linear_blend_skinning
 
-import simgen.humanoid.looks.mesh as mm
+import simgen.humanoid.looks.body_mesh as mm
 from pedrec.skeleton import JOINT_INDEX, JOINT_NAMES
 from simgen.humanoid.bodies import body_from_dict, body_to_dict
 from simgen.humanoid.bodies.anny import AnnyBody, build_anny, sample_anny_body
@@ -27,7 +27,7 @@ from simgen.humanoid.frames import pedrec_joints_world
 from simgen.humanoid.joints import HINGE_NAMES, hinge_qpos_addresses
 from simgen.humanoid.mjcf import COLLISION_GROUP, add_actor, build_model, scene_spec
 from simgen.humanoid.skeleton import BODY_NAMES
-from simgen.labels.skins import skin_vertices
+from simgen.labels.skin_hits import skin_vertices
 from tests.conftest import REPO_ROOT
 
 P = "p/"
@@ -141,7 +141,7 @@ def _bone_body(label):
 
 
 def test_numpy_skinning_equals_mujocos(bodies):
-    """The labeller's numpy skinning (simgen.labels.skins) against the vertices MuJoCo draws."""
+    """The labeller's numpy skinning (simgen.labels.skin_hits) against the vertices MuJoCo draws."""
     scene = scene_spec(floor=False, sky=False)
     add_actor(scene, bodies["elderly"], prefix="a/", pos=(0.0, -0.8))
     add_actor(scene, bodies["tall"], prefix="b/", pos=(0.0, 0.8), yaw_deg=40)

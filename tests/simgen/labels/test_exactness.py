@@ -14,7 +14,7 @@ from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, actor_qpos_slice
 from simgen.labels.labeler import LabelSettings, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners, ray_visibility
-from simgen.labels.skins import SkinFrame
+from simgen.labels.skin_hits import SkinFrame
 from simgen.render.effects import CameraEffects
 from simgen.render.renderer import FrameRenderer, RenderSettings
 from simgen.scene.camera import CameraPose, look_at, xmat_to_quat

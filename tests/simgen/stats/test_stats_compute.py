@@ -10,7 +10,7 @@ import pytest
 
 from pedrec.skeleton import JOINT_INDEX
 from simgen.stats.compute import compare, dataset_stats, histogram_overlap, normalized_entropy, phi_histogram
-from simgen.stats.labels import OpenOptions, from_pedrec, open_dataset
+from simgen.stats.labels import OpenOptions, from_pedrec, open_labels
 
 
 @pytest.fixture
@@ -83,7 +83,7 @@ def test_circle_dataset_is_uniform_in_body_phi(circle):
 
 def test_coco_sample_stats(shared_data):
     path = shared_data / "coco_sample" / "test_coco.json"
-    s = dataset_stats(open_dataset(str(path)))
+    s = dataset_stats(open_labels(str(path)))
     data = json.loads(path.read_text())
     size = {im["id"]: (im["width"], im["height"]) for im in data["images"]}
     diags = []
@@ -115,15 +115,15 @@ def test_mebow_orientation_file(tmp_path, shared_data):
     coco = shared_data / "coco_sample" / "test_coco.json"
     mebow = tmp_path / "val_hoe.json"
     mebow.write_text(json.dumps({"785_442619": 0, "40083_198196": 90, "40083_230195": 185, "999_1": 270}))
-    alone = dataset_stats(open_dataset(str(mebow)))
+    alone = dataset_stats(open_labels(str(mebow)))
     assert alone["kind"] == "mebow" and alone["n"] == 4 and alone["b2d_n"] == 0
     assert alone["body_phi_entropy"] == pytest.approx(math.log(4) / math.log(36))
     # MEBOW 0 deg (facing away) is PedRec phi 90
     assert alone["histograms"]["body_phi"]["counts"][9] == 1
-    joined = dataset_stats(open_dataset(str(mebow), OpenOptions(mebow_coco=coco)))
+    joined = dataset_stats(open_labels(str(mebow), OpenOptions(mebow_coco=coco)))
     assert joined["n"] == 3 and joined["b2d_n"] == 3 and joined["body_phi_n"] == 3
     # the spec grammar of pedrec eval: the COCO file as a spec option
-    assert dataset_stats(open_dataset(f"hoe=mebow:{mebow},coco={coco}")) == {**joined, "name": "hoe"}
+    assert dataset_stats(open_labels(f"hoe=mebow:{mebow},coco={coco}")) == {**joined, "name": "hoe"}
 
 
 def test_compare_identical_and_different(constructed, circle):
@@ -139,16 +139,16 @@ def test_compare_identical_and_different(constructed, circle):
 
 
 def test_spec_parsing_and_errors(tmp_path, constructed):
-    assert open_dataset(f"sim=pedrec:{constructed}").name == "sim"
+    assert open_labels(f"sim=pedrec:{constructed}").name == "sim"
     with pytest.raises(ValueError, match="unknown dataset kind 'pedrek'; known kinds: pedrec, coco, mebow"):
-        open_dataset(f"pedrek:{constructed}")
+        open_labels(f"pedrek:{constructed}")
     with pytest.raises(ValueError, match=r"unknown option\(s\) \['fps'\] for kind 'tud'"):
-        open_dataset(f"tud:{tmp_path},fps=3")
+        open_labels(f"tud:{tmp_path},fps=3")
     with pytest.raises(FileNotFoundError, match="dataset not found"):
-        open_dataset(str(tmp_path / "missing"))
+        open_labels(str(tmp_path / "missing"))
     with pytest.raises(ValueError, match="manifest.json"):
-        open_dataset(str(tmp_path))
+        open_labels(str(tmp_path))
     bad = tmp_path / "x.json"
     bad.write_text('{"foo": 1}')
     with pytest.raises(ValueError, match="not a COCO"):
-        open_dataset(str(bad))
+        open_labels(str(bad))

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from simgen.cli import main
-from simgen.stats.labels import from_pedrec, open_dataset
+from simgen.stats.labels import from_pedrec, open_labels
 from simgen.stats.report import write_report
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -32,7 +32,7 @@ def report(tmp_path_factory, constructed_dataset, circle_dataset, shared_data):
     datasets = [
         from_pedrec(circle_dataset, "sim_circle"),
         from_pedrec(constructed_dataset, "known"),
-        open_dataset(f"coco_sample=coco:{shared_data / 'coco_sample' / 'test_coco.json'}"),
+        open_labels(f"coco_sample=coco:{shared_data / 'coco_sample' / 'test_coco.json'}"),
     ]
     result = write_report(datasets, out, thumbnails=4, seed=3)
     return out, result
@@ -141,14 +141,14 @@ def test_h36m_layout(tmp_path):
     _write_h36m(tmp_path)
     npz = tmp_path / "annotation_body3d" / "fps10" / "h36m_train.npz"
     for spec in (f"h36m:{tmp_path}", f"h36m:{npz}"):
-        labels = open_dataset(spec)
+        labels = open_labels(spec)
         assert labels.kind == "h36m" and labels.n == 2
         np.testing.assert_allclose(labels.d, 5000.0)
         np.testing.assert_allclose(labels.b3d, 1300.0)
         np.testing.assert_allclose(labels.b2d, 1.2 * math.hypot(30.0, 40.0))
         assert labels.actions.tolist() == ["Walking", "Walking"]
     with pytest.raises(FileNotFoundError):
-        open_dataset(f"h36m:{tmp_path / 'nothing.npz'}")
+        open_labels(f"h36m:{tmp_path / 'nothing.npz'}")
 
 
 def test_tud_layout(tmp_path):
@@ -165,7 +165,7 @@ def test_tud_layout(tmp_path):
     (tmp_path / "finalMeanAnnotationTUD.csv").write_text(
         "image,orientation\ntest_00001,10\ntest_00001,100\ntest_00002,190\n"
     )
-    labels = open_dataset(f"tud:{tmp_path}")
+    labels = open_labels(f"tud:{tmp_path}")
     assert labels.kind == "tud" and labels.n == 3
     np.testing.assert_allclose(labels.b2d, [50.0, 100.0, 150.0])
     np.testing.assert_allclose(labels.body_phi, [10.0, 100.0, 190.0])

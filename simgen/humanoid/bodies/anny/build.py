@@ -20,7 +20,7 @@ from simgen.humanoid.bodies.anny.skeleton_fit import fit_skeleton, unit
 from simgen.humanoid.bodies.anny.surface import body_surface
 from simgen.humanoid.bodies.anny.topology import to_skeleton_frame, topology
 from simgen.humanoid.joints import DEFAULT_JOINT_LIMITS, SIDES
-from simgen.humanoid.looks.mesh import BodyMesh
+from simgen.humanoid.looks.body_mesh import BodyMesh
 from simgen.humanoid.skeleton import BODY_NAMES, BODY_TREE, Collider, Skeleton
 
 if TYPE_CHECKING:

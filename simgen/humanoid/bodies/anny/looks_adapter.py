@@ -14,7 +14,7 @@ import numpy as np
 from simgen.humanoid import looks
 from simgen.humanoid.bodies.anny.body import AnnyBody, age_years
 from simgen.humanoid.bodies.lofted.appearance import Appearance
-from simgen.humanoid.looks.mesh import REGIONS, BodyMesh
+from simgen.humanoid.looks.body_mesh import REGIONS, BodyMesh
 
 
 def anny_look(seed: int, body: AnnyBody | None = None) -> looks.Look:

@@ -18,7 +18,7 @@ from simgen.humanoid.bodies.anny.body import AnnyBody
 from simgen.humanoid.bodies.anny.build import AnnyBuild, build_anny
 from simgen.humanoid.bodies.anny.looks_adapter import accessories, paint
 from simgen.humanoid.bodies.anny.topology import topology
-from simgen.humanoid.looks.mesh import REGION_INDEX
+from simgen.humanoid.looks.body_mesh import REGION_INDEX
 from simgen.humanoid.skeleton import BODY_NAMES, LOOSE_GROUP, VISUAL_GROUP
 
 #: Accessories (by the first word of their name) a person carries rather than wears: their pixels are the person's

@@ -7,7 +7,7 @@ import numpy as np
 
 from simgen.humanoid.bodies.anny.basis import AnnyBasis
 from simgen.humanoid.joints import SIDES
-from simgen.humanoid.looks.mesh import REGION_INDEX, BodyMesh, split_face, split_torso
+from simgen.humanoid.looks.body_mesh import REGION_INDEX, BodyMesh, split_face, split_torso
 from simgen.humanoid.skeleton import BODY_NAMES, Skeleton
 
 

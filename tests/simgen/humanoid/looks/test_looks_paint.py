@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from simgen.humanoid.looks import paint_texture, sample_look
+from simgen.humanoid.looks.body_mesh import REGION_INDEX, BodyMesh
 from simgen.humanoid.looks.look import Bottom, Fabric, Shoes, Socks, Top
-from simgen.humanoid.looks.mesh import REGION_INDEX, BodyMesh
 
 RED, BLUE, GREEN = (0.8, 0.1, 0.1), (0.1, 0.15, 0.75), (0.1, 0.7, 0.15)
 

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from simgen.humanoid.looks.body_mesh import REGION_INDEX as R
 from simgen.humanoid.looks.fabric import Noise
 from simgen.humanoid.looks.fields import BodyFields
 from simgen.humanoid.looks.look import Look
-from simgen.humanoid.looks.mesh import REGION_INDEX as R
 
 _RED = np.array([0.07, -0.035, -0.03], np.float32)
 
