@@ -22,8 +22,9 @@ from pedrec.geometry import direction_to_angles, project
 from pedrec.skeleton import JOINT_NAMES, NUM_JOINTS, ROOT_JOINT
 from simgen.labels.raycheck import RayTester, geom_owners
 from simgen.labels.skin_hits import SkinFrame, skin_vertices
-from simgen.labels.visibility import BACKGROUND, SCENERY, SURFACE_JOINTS, joint_visibility, visible_box
+from simgen.labels.visibility import SURFACE_JOINTS, joint_visibility, visible_box
 from simgen.scene.camera import CameraPose
+from simgen.scene.owners import BACKGROUND, SCENERY
 
 LOOSE_GROUP = 2  # parts a person carries (simgen.humanoid.skeleton.LOOSE_GROUP): their own, adjacent to no joint
 

@@ -9,8 +9,9 @@ import numpy as np
 
 from pedrec.geometry import project
 from simgen.labels.skin_hits import SkinFrame, skin_vertices
-from simgen.labels.visibility import BACKGROUND, SCENERY, JointVisibility, classify_joint
+from simgen.labels.visibility import JointVisibility, classify_joint
 from simgen.scene.camera import CameraPose
+from simgen.scene.owners import BACKGROUND, SCENERY
 
 #: The geom groups the renderer draws (MuJoCo's default: 0-2); the humanoid's collision geoms sit in 3.
 DRAWN_GROUPS = np.array([1, 1, 1, 0, 0, 0], dtype=np.uint8)

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-BACKGROUND = -2  # owner id of pixels/rays with no geometry
-SCENERY = -1  # owner id of geometry that belongs to no actor
+from simgen.scene.owners import BACKGROUND
+
 SURFACE_JOINTS: tuple[str, ...] = ("nose", "left_eye", "right_eye", "left_ear", "right_ear")
 SURFACE_EPS_M = 0.03
 DEPTH_EPS_M = 0.01

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from simgen.labels.visibility import BACKGROUND
+from simgen.scene.owners import BACKGROUND
 
 PANORAMA_FOCAL = 256.0  # px: the 90-degree, 512 px cube faces of the shipped panorama views
 
