@@ -70,9 +70,12 @@ def _train_sets(run: Path) -> list[str]:
 
 
 def _orientation_frame(run: Path) -> str:
-    """model.orientation_frame of a run's config.yaml (top-level orientation_frame in runs made before it moved)."""
+    """model.orientation_frame of a run's config.yaml; a config written before it moved there is read as a
+    checkpoint holding it is (``pedrec.nn.checkpoint.legacy_orientation_frame``)."""
+    from pedrec.nn.checkpoint import legacy_orientation_frame  # torch: only where a run's frame is asked for
+
     cfg = _run_config(run)
-    return str(cfg.get("model", {}).get("orientation_frame") or cfg.get("orientation_frame", "camera"))
+    return str((cfg.get("model") or {}).get("orientation_frame") or legacy_orientation_frame({"config": cfg}))
 
 
 def _table(rows: list[dict], key: str) -> list[str]:

@@ -17,9 +17,8 @@ import numpy as np
 
 from pedrec.dataset.files import ImageFile, integer_field, load_json, number_list, require_dir, require_key, text_field
 from pedrec.dataset.mebow import load_mebow_orientations, mebow_key, mebow_phi
-from pedrec.dataset.sample import Sample, SampleList
+from pedrec.dataset.sample import Sample, SampleList, coco17_joint_labels
 from pedrec.errors import InputError, describe
-from pedrec.skeleton import from_coco17
 
 #: Placeholder theta for samples that have body phi but no theta label (flag has_body_theta is False).
 UNLABELLED_THETA = 90.0
@@ -192,19 +191,12 @@ class CocoKeypoints(SampleList):
         return [self.image_dir / name for name in dict.fromkeys(self._files)]
 
     def _sample(self, index: int) -> Sample:
-        kps = self._keypoints[index]
-        joints, mapped = from_coco17(kps)
-        labelled = mapped & (joints[:, 2] > 0)
-        supported = labelled if self.occlusion_labelled else np.zeros_like(labelled)
         image_id, ann_id = int(self._image_ids[index]), int(self._ann_ids[index])
         sample = Sample(
             dataset=self.dataset_name,
             image_loader=ImageFile(self.image_dir / self._files[index]),
             bbox=self._boxes[index].copy(),
-            joints_2d=np.where(labelled[:, None], joints[:, :2], 0.0).astype(np.float32),
-            joints_2d_valid=labelled,
-            visibility=supported & (joints[:, 2] == 2),
-            visibility_supported=supported,
+            **coco17_joint_labels(self._keypoints[index], self.occlusion_labelled),
             key=mebow_key(image_id, ann_id),
             meta={
                 "image_id": image_id,

@@ -13,9 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from pedrec.dataset.files import ImageFile, load_json, number_list, require_key, text_field
-from pedrec.dataset.sample import Sample, SampleList
+from pedrec.dataset.sample import Sample, SampleList, coco17_joint_labels
 from pedrec.errors import InputError, describe
-from pedrec.skeleton import NUM_JOINTS, from_coco17
 
 
 class RealPersons(SampleList):
@@ -76,17 +75,11 @@ class RealPersons(SampleList):
         return int(np.any(self._keypoints[:, :, 2] > 0, axis=1).sum())
 
     def _sample(self, index: int) -> Sample:
-        joints, mapped = from_coco17(self._keypoints[index])
-        labelled = mapped & (joints[:, 2] > 0)
-        supported = labelled if self._occlusion[index] else np.zeros(NUM_JOINTS, dtype=bool)
         return Sample(
             dataset=self.dataset_name,
             image_loader=ImageFile(self.root / self._images[index]),
             bbox=self._boxes[index].copy(),
-            joints_2d=np.where(labelled[:, None], joints[:, :2], 0.0).astype(np.float32),
-            joints_2d_valid=labelled,
-            visibility=supported & (joints[:, 2] == 2),
-            visibility_supported=supported,
+            **coco17_joint_labels(self._keypoints[index], bool(self._occlusion[index])),
             key=self._ids[index],
             meta={"image": self._images[index], "source_dataset": self._sources[index]},
         )

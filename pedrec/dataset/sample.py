@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pedrec.skeleton import NUM_JOINTS
+from pedrec.skeleton import NUM_JOINTS, from_coco17
 
 
 def _zeros(*shape: int, dtype: type = np.float32) -> Callable[[], np.ndarray]:
@@ -68,6 +68,20 @@ class Sample:
     @property
     def has_orientation(self) -> bool:
         return self.has_body_theta or self.has_body_phi or self.has_head_theta or self.has_head_phi
+
+
+def coco17_joint_labels(keypoints: np.ndarray, occlusion_labelled: bool) -> dict[str, np.ndarray]:
+    """The Sample joint fields of one person's COCO-17 keypoints ((17, 3): x, y, v = 0/1/2): the labelled joints
+    (v > 0) as joints_2d / joints_2d_valid, and v = 2 as visible where the source labels occlusion at all."""
+    joints, mapped = from_coco17(keypoints)
+    labelled = mapped & (joints[:, 2] > 0)
+    supported = labelled if occlusion_labelled else np.zeros(NUM_JOINTS, dtype=bool)
+    return {
+        "joints_2d": np.where(labelled[:, None], joints[:, :2], 0.0).astype(np.float32),
+        "joints_2d_valid": labelled,
+        "visibility": supported & (joints[:, 2] == 2),
+        "visibility_supported": supported,
+    }
 
 
 class SampleList(Sequence):

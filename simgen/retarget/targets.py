@@ -20,7 +20,7 @@ import numpy as np
 
 from pedrec.skeleton import JOINT_NAMES
 from simgen.mocap.clip import Clip
-from simgen.retarget.mapping import ResolvedRig
+from simgen.retarget.mapping import OPTIONAL_JOINTS, REQUIRED_JOINTS, ResolvedRig
 
 #: PedRec joint -> parent joint whose target it hangs from along the source bone direction.
 CHAIN_PARENT: dict[str, str] = {
@@ -46,28 +46,8 @@ RIGID_PARENT: dict[str, tuple[str, str]] = {
     "left_shoulder": ("neck", "torso"),
     "right_shoulder": ("neck", "torso"),
 }
-#: Evaluation order (parents first).
-TARGET_ORDER: tuple[str, ...] = (
-    "hip_center",
-    "left_hip",
-    "right_hip",
-    "left_knee",
-    "right_knee",
-    "left_ankle",
-    "right_ankle",
-    "left_foot_end",
-    "right_foot_end",
-    "neck",
-    "head_lower",
-    "left_shoulder",
-    "right_shoulder",
-    "left_elbow",
-    "right_elbow",
-    "left_wrist",
-    "right_wrist",
-    "left_hand_end",
-    "right_hand_end",
-)
+#: Evaluation order: the rig maps' joints, which list every parent before its children.
+TARGET_ORDER: tuple[str, ...] = REQUIRED_JOINTS + OPTIONAL_JOINTS
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ import pytest
 
 from simgen.mocap.clip import Clip
 from simgen.retarget.mapping import (
+    OPTIONAL_JOINTS,
     REQUIRED_JOINTS,
     RigMapError,
     detect_rig,
@@ -137,3 +138,13 @@ def test_user_map_errors_name_key_and_file(tmp_path: Path) -> None:
         load_rig_map(tmp_path / "nope.yaml")
     with pytest.raises(RigMapError, match="unknown rig 'klingon'"):
         get_rig("klingon", _clip(["a"]))
+
+
+def test_targets_are_solved_for_the_rig_maps_joints_parents_first() -> None:
+    from simgen.retarget.targets import CHAIN_PARENT, RIGID_PARENT, TARGET_ORDER
+
+    assert set(TARGET_ORDER) == set(REQUIRED_JOINTS) | set(OPTIONAL_JOINTS)
+    parents = {**CHAIN_PARENT, **{j: p for j, (p, _) in RIGID_PARENT.items()}}
+    assert set(parents) == set(TARGET_ORDER) - {"hip_center"}
+    for joint, parent in parents.items():
+        assert TARGET_ORDER.index(parent) < TARGET_ORDER.index(joint), (joint, parent)
