@@ -218,9 +218,6 @@ class DatasetReader:
         return state
 
     # --- bulk label access ----------------------------------------------------------------------
-    def has_field(self, name: str) -> bool:
-        return all(name in self._file(i) for i in range(len(self.shards))) if self.shards else False
-
     def read_field(self, name: str) -> np.ndarray:
         """A non-image field concatenated over all shards (persons/* per record, frames/* per frame).
 

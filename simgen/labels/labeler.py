@@ -50,13 +50,6 @@ class ActorInfo:
     hull_geoms: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))  # (P,)
     hull_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # (P, 3)
     skin_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))  # the actor's drawn skins
-
-    @property
-    def part_ids(self) -> np.ndarray:
-        """Part ids of the actor's surface: geom ids, then ngeom + skin id (needs ``self.ngeom``)."""
-        return np.concatenate([self.geom_ids, self.ngeom + self.skin_ids])
-
-    ngeom: int = 0
     skin_vertex_range: tuple[int, int] = (0, 0)  # first and end skin vertex of the actor's skins
 
 
@@ -134,7 +127,6 @@ def actor_info(
         hull_geoms=np.concatenate(hull_geoms) if hull_geoms else np.zeros(0, np.int64),
         hull_points=np.concatenate(hull_points) if hull_points else np.zeros((0, 3)),
         skin_ids=skin_ids,
-        ngeom=int(model.ngeom),
         skin_vertex_range=(
             (int(model.skin_vertadr[skin_ids].min()), int((model.skin_vertadr + model.skin_vertnum)[skin_ids].max()))
             if len(skin_ids)
