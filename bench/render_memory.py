@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     from pedrec.machine import environment_facts
-    from simgen.pipeline import render_shard
+    from simgen.generate.shard import render_shard
     from simgen.scene.scenario_config import load_scenario
 
     shards = max(1, args.frames // args.episode_frames)

@@ -38,9 +38,9 @@ def bare_render(cfg, seed: int, shard: int) -> int:
     """Draw the shard's episodes with the bare renderer; returns the number of rendered frames."""
     import mujoco
 
-    from simgen.episode import CAMERA_NAME, build_scene, pose_frame
-    from simgen.pipeline import render_settings
-    from simgen.planners import plan_episode
+    from simgen.generate.episode import CAMERA_NAME, build_scene, pose_frame
+    from simgen.generate.plan import plan_episode
+    from simgen.generate.shard import render_settings
     from simgen.render.renderer import FrameRenderer
 
     plans = [plan_episode(cfg, seed, shard, e) for e in range(cfg.episodes_per_shard)]  # not timed
@@ -60,7 +60,7 @@ def bare_render(cfg, seed: int, shard: int) -> int:
 def _shard_job(args) -> float:
     cfg_dict, seed, shard, out = args
     os.environ["LP_NUM_THREADS"] = "1"
-    from simgen.pipeline import render_shard
+    from simgen.generate.shard import render_shard
 
     t0 = time.perf_counter()
     render_shard(cfg_dict, seed, shard, out)
@@ -99,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from pedrec.config import to_dict
     from pedrec.machine import environment_facts
-    from simgen.pipeline import render_shard
+    from simgen.generate.shard import render_shard
     from simgen.scene.scenario_config import load_scenario
 
     overrides = [

@@ -37,8 +37,8 @@ OLD = [
 def first_frame(scenario: str, seed: int, sets: list[str], width: int, height: int) -> tuple[np.ndarray, str]:
     """(RGB image, photo mode) of the first frame of shard 0's first episode."""
     from pedrec.dataset.imageio import decode_image
-    from simgen.pipeline import render_shard
-    from simgen.planners import plan_episode
+    from simgen.generate.plan import plan_episode
+    from simgen.generate.shard import render_shard
     from simgen.scene.scenario_config import load_scenario
 
     cfg = load_scenario(scenario, [f"render.width={width}", f"render.height={height}", "shards=1",

@@ -29,7 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import os
 
-    from simgen.runner import ShardSlice, run_render
+    from simgen.generate.job import ShardSlice, run_render
     from simgen.scene.scenario_config import load_scenario
 
     cfg = load_scenario(args.scenario, args.overrides)

@@ -1,7 +1,7 @@
 """Per-episode light: sun direction, elevation, colour and intensity, sky/ambient light, shadow softness,
 overcast against sunny and time of day, drawn from the `lighting:` ranges of a scenario.
 
-The draws come from the episode's own lighting stream (simgen.planners.stream_rng), so light never changes what a
+The draws come from the episode's own lighting stream (simgen.generate.plan.stream_rng), so light never changes what a
 seed produces otherwise; light changes pixels only, never labels.
 """
 

@@ -14,7 +14,7 @@ import pytest
 from pedrec.dataset.reader import DatasetReader
 from pedrec.dataset.validate import validate_dataset
 from simgen.cli import main as simgen_main
-from simgen.runner import ShardSlice, run_render
+from simgen.generate.job import ShardSlice, run_render
 from simgen.scene.scenario_config import load_scenario
 from tests.conftest import REPO_ROOT
 

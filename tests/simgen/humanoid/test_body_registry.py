@@ -97,7 +97,7 @@ TINY = ["shards=1", "episodes_per_shard=1", "frames_per_episode=2", "render.widt
 def test_a_third_body_model_is_one_folder_and_one_entry(monkeypatch, tmp_path):
     """The toy model (tests/simgen/humanoid/toy) registered as one entry: the scenario config accepts it, the
     planners draw its bodies and colours, the humanoid builder takes its visuals, and a render labels them."""
-    from simgen.runner import run_render
+    from simgen.generate.job import run_render
 
     monkeypatch.setitem(BODY_MODELS, TOY.name, TOY)
     cfg = load_scenario("circle", [*TINY, "humanoid.body_model=toy"])

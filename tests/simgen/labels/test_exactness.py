@@ -8,7 +8,7 @@ import pytest
 
 from pedrec.geometry import angular_error, body_phi_from_joints, project
 from pedrec.skeleton import JOINT_INDEX, NUM_JOINTS
-from simgen.episode import CAMERA_NAME, ActorPlan, EpisodePlan, actor_infos, build_scene, pose_frame
+from simgen.generate.episode import CAMERA_NAME, ActorPlan, EpisodePlan, actor_infos, build_scene, pose_frame
 from simgen.humanoid.bodies import body_model as body_model_entry
 from simgen.humanoid.frames import body_forward, head_forward
 from simgen.humanoid.joints import ACTOR_NQ, HINGE_NAMES, actor_qpos_slice

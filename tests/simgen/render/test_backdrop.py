@@ -8,10 +8,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from simgen.episode import CAMERA_NAME, actor_geoms, actor_infos, build_scene, pose_frame
+from simgen.generate.episode import CAMERA_NAME, actor_geoms, actor_infos, build_scene, pose_frame
+from simgen.generate.plan import _photos, plan_episode, stream_rng
+from simgen.generate.shard import render_settings
 from simgen.labels.labeler import owner_maps
-from simgen.pipeline import render_settings
-from simgen.planners import _photos, plan_episode, stream_rng
 from simgen.render.composite import Backdrop
 from simgen.render.renderer import FrameRenderer
 from simgen.scene.photos import load_photo_set
@@ -141,7 +141,7 @@ def test_photo_modes_keep_the_labels_of_the_same_seed(tmp_path, mode):
     """The pixels-only promise, per mode, on c01 (street: sidewalks, cars, buildings)."""
     import h5py
 
-    from simgen.runner import run_render
+    from simgen.generate.job import run_render
 
     tiny = ["render.width=96", "render.height=72", "shards=1", "episodes_per_shard=1", "frames_per_episode=2",
             "labels.min_visible_pixels=10", "labels.min_visible_joints=3"]

@@ -5,9 +5,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from simgen.episode import CAMERA_NAME, actor_infos, build_scene, pose_frame
+from simgen.generate.episode import CAMERA_NAME, actor_infos, build_scene, pose_frame
+from simgen.generate.plan import plan_episode
 from simgen.labels.labeler import owner_maps
-from simgen.planners import plan_episode
 from simgen.render.flow import FlowField
 from simgen.render.renderer import FrameRenderer, RenderSettings
 from simgen.scene.scenario_config import load_scenario

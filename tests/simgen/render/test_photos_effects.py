@@ -11,8 +11,8 @@ import pytest
 from pedrec.dataset.reader import DatasetReader
 from pedrec.dataset.validate import validate_dataset
 from simgen.cli import main as simgen_main
+from simgen.generate.job import run_render
 from simgen.render.effects import CameraEffects, apply_effects, motion_blur
-from simgen.runner import run_render
 from simgen.scene.photos import PhotoSetError, load_photo_set, read_photo, read_sources, resolve_dir
 from simgen.scene.scenario_config import SCENES_DIR, load_scenario
 
@@ -155,7 +155,7 @@ def test_motion_blur_follows_the_motion_and_is_off_without_it():
 
 
 def test_effects_draws_are_seeded(tmp_path):
-    from simgen.planners import plan_episode
+    from simgen.generate.plan import plan_episode
 
     cfg = load_scenario("circle", TINY)
     a, b = plan_episode(cfg, 5, 0, 0), plan_episode(cfg, 5, 0, 0)

@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 
 from pedrec.config import ConfigError
+from simgen.generate.plan import ACTIONS, plan_episode
 from simgen.humanoid.bodies.anny import sample_anny_body
 from simgen.humanoid.bodies.lofted.params import sample_body
 from simgen.humanoid.frames import body_forward
 from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import COLLISION_GROUP, build_model
 from simgen.mocap.procedural import MOTIONS
-from simgen.planners import ACTIONS, plan_episode
 from simgen.retarget.ik import lowest_point_z
 from simgen.scene.actors import place, retarget_frames
 from simgen.scene.physics import fall_model, simulate_fall

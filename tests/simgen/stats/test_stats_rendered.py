@@ -1,6 +1,6 @@
 """Statistics of a really rendered SIM-Circle dataset: its body-phi histogram is uniform."""
 
-from simgen.runner import run_render
+from simgen.generate.job import run_render
 from simgen.scene.scenario_config import load_scenario
 from simgen.stats.compute import dataset_stats
 from simgen.stats.labels import from_pedrec

@@ -83,7 +83,7 @@ def _worker_init(env: dict[str, str]) -> None:
 
 def _worker(args: tuple) -> ShardInfo:
     cfg_dict, seed, shard, out_dir, ticks = args
-    from simgen.pipeline import render_shard
+    from simgen.generate.shard import render_shard
 
     return render_shard(cfg_dict, seed, shard, out_dir, on_frame=lambda n: ticks.put(n))
 
@@ -134,7 +134,7 @@ def run_render(
         if backend == "ray":
             records = _run_ray(cfg, seed, out, pending, env, bar)
         elif workers <= 1 or len(pending) == 1:
-            from simgen.pipeline import render_shard
+            from simgen.generate.shard import render_shard
 
             def tick(n: int) -> None:
                 nonlocal records
@@ -153,7 +153,7 @@ def run_render(
     done = done_shards(out, verify=False)  # verified above or just written
     manifest_path = None
     if all(s in done for s in range(cfg.shards)):
-        from simgen.planners import ACTIONS
+        from simgen.generate.plan import ACTIONS
 
         render_info = dict(
             gl.to_manifest(),
@@ -221,7 +221,7 @@ def _run_ray(cfg, seed, out, pending, env, bar) -> int:
     if not ray.is_initialized():
         address = os.environ.get("RAY_ADDRESS")
         ray.init(address=address or None, runtime_env={"env_vars": env}, log_to_driver=False)
-    from simgen.pipeline import render_shard
+    from simgen.generate.shard import render_shard
 
     @ray.remote(num_cpus=1)
     def task(cfg_dict: dict, shard: int) -> ShardInfo:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from simgen.episode import ActorPlan, EpisodePlan
+from simgen.generate.episode import ActorPlan, EpisodePlan
 from simgen.humanoid.bodies import Body, body_model
 from simgen.mocap.clip import Clip
 from simgen.mocap.procedural import MOTIONS

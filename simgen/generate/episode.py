@@ -1,7 +1,7 @@
 """One episode: a planned scene (world, actors with trajectories, camera path) rendered and labelled.
 
 An EpisodePlan is pure data (what happens); render_episode turns it into frames and person records of
-a shard. Scenarios (simgen.planners) only make plans, so every scenario shares one exact labeller.
+a shard. Scenarios (simgen.generate.plan) only make plans, so every scenario shares one exact labeller.
 Photos (simgen.render.composite) and camera effects (simgen.render.effects) act on pixels only, after labelling.
 """
 

@@ -38,9 +38,9 @@ def render_shard(
     """Render all episodes of `shard` and write shards/<shard>.h5 under `out_dir`."""
     if isinstance(cfg, dict):
         cfg = from_dict(cfg, ScenarioConfig, source="job config")
-    from simgen.episode import render_episode
+    from simgen.generate.episode import render_episode
+    from simgen.generate.plan import ACTIONS, plan_episode
     from simgen.labels.labeler import LabelSettings
-    from simgen.planners import ACTIONS, plan_episode
 
     settings = render_settings(cfg)
     labels = LabelSettings(cfg.labels.min_visible_pixels, cfg.labels.min_visible_joints)
