@@ -18,8 +18,9 @@ $(VENV)/.installed: pyproject.toml
 render: setup
 	$(BIN)/simgen render --scenario circle
 
+# -n auto: one pytest-xdist worker per CPU core; the slow tests start first (tests/conftest.py).
 test: setup
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto
 
 lint: setup
 	$(BIN)/ruff check .

@@ -14,6 +14,12 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 SHARED_DIR = (REPO_ROOT / ".." / "shared").resolve()
 
 
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Tests marked slow run first, the rest keep their order: with several workers (``make test``: pytest-xdist
+    ``-n auto``) the longest tests start early instead of leaving one worker busy at the end."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _private_precision_cache(tmp_path_factory):
     """The precision probe's cache (pedrec.train.precision) goes to a temporary folder, not the user's ~/.cache;

@@ -18,9 +18,9 @@ ENV_KEYS = {"cpu", "cpu_capability", "cpu_bf16_supported", "cpu_count", "threads
 #: script -> (its smallest settings, slow?)
 SMALLEST: dict[str, tuple[list[str], bool]] = {
     "model_speed": (["--backbone", "resnet18", "--batch", "2", "--size", "64x64", "--deconv", "8", "--iterations",
-                     "1", "--rounds", "1", "--warmup", "0"], False),
+                     "1", "--rounds", "1", "--warmup", "0"], True),
     "orientation_loss": (["--steps", "2", "--batch", "4", "--val", "8", "--deconv", "8", "--eval-every", "1",
-                          "--variants", "bins_ce", "softargmax_l1_linear", "--precision", "fp32"], False),
+                          "--variants", "bins_ce", "softargmax_l1_linear", "--precision", "fp32"], True),
     "retarget_speed": (["--max-frames", "10", "--rounds", "1"], False),
     "train_throughput": (["--steps", "1", "--warmup", "0", "--batch", "2", "--height", "64", "--width", "32",
                           "--deconv-channels", "8", "--precision", "fp32", "--channels-last", "off"], True),

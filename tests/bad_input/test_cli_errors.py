@@ -90,6 +90,7 @@ def test_the_family_survives_pickling_with_its_attributes():
     assert pickle.loads(pickle.dumps(errors[0])).detail == "long"
 
 
+@pytest.mark.slow
 def test_the_installed_entry_points_print_one_line(tmp_path):
     """Through the real entry points (a fresh interpreter): C libraries' own messages (ffmpeg, HDF5) and
     warnings do not reach stderr beside the error line."""
@@ -101,7 +102,7 @@ def test_the_installed_entry_points_print_one_line(tmp_path):
     (shard_ds / "manifest.json").write_text('{"schema_version": "1.0", "shards": [{"name": "shards/000000.h5", '
                                             '"frames": 1, "records": 1, "sha256": ""}]}')
     code = (
-        "import sys, torch, pickle, os\n"
+        "import pickle, os\n"
         "class P:\n    def __reduce__(self): return (os.system, ('true',))\n"
         f"open({str(tmp_path / 'x.pt')!r}, 'wb').write(pickle.dumps(P(), protocol=4))\n"
     )

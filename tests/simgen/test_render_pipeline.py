@@ -60,6 +60,7 @@ def test_render_is_valid_and_labelled(reference):
     assert img.shape == (120, 160, 3) and img.std() > 5
 
 
+@pytest.mark.slow
 def test_same_seed_same_bytes_and_workers(reference, tmp_path):
     out = tmp_path / "w2"
     run_render(load_scenario("circle", TINY), 7, out, workers=2, quiet=True)
@@ -69,6 +70,7 @@ def test_same_seed_same_bytes_and_workers(reference, tmp_path):
     assert _shas(other)[0] != _shas(reference)[0]
 
 
+@pytest.mark.slow
 def test_shard_slices_make_the_same_dataset(reference, tmp_path):
     out = tmp_path / "sliced"
     cfg = load_scenario("circle", TINY)
@@ -82,6 +84,7 @@ def test_shard_slices_make_the_same_dataset(reference, tmp_path):
         ShardSlice.parse("3/3")
 
 
+@pytest.mark.slow
 def test_resume_after_sigkill(reference, tmp_path):
     out = tmp_path / "killed"
     cmd = [
@@ -116,6 +119,7 @@ def test_resume_after_sigkill(reference, tmp_path):
     assert not list(out.rglob("*.tmp*")), "no temporary files may survive"
 
 
+@pytest.mark.slow
 def test_ray_backend(reference, tmp_path):
     import ray  # installed with the dev extra
 

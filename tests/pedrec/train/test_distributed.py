@@ -3,11 +3,13 @@ import os
 import subprocess
 import sys
 
+import pytest
 import yaml
 
 from .conftest import tiny_config_dict
 
 
+@pytest.mark.slow
 def test_two_process_gloo_run_stays_in_sync(tiny_dataset, tmp_path):
     data = tiny_config_dict(tiny_dataset)
     data["data"]["epoch_size"] = 8  # 4 per rank, 2 steps of 2

@@ -16,6 +16,7 @@ def test_schedule_and_suggestion():
         lr_schedule(1e-2, 1e-3, 4)
 
 
+@pytest.mark.slow
 def test_lr_find_command_writes_png_and_json(tiny_dataset, tmp_path):
     import yaml
 

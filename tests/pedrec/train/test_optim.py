@@ -77,6 +77,7 @@ def test_one_cycle_per_group(model):
     assert other.step_count == 10 and opt.param_groups[0]["lr"] == pytest.approx(sched.lr_of("backbone_decay"))
 
 
+@pytest.mark.slow
 def test_frozen_backbone_gets_no_update_and_bn_stats_stay(model):
     torch.manual_seed(1)
     m = build_model(ModelConfig(**TINY_MODEL))

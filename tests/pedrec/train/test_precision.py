@@ -108,6 +108,7 @@ def test_cache_per_machine_and_torch_version_and_corrupt_file(fake_probe, cache,
     assert len(calls) == 4 and len(json.loads(cache.read_text())["entries"]) == 1  # rebuilt
 
 
+@pytest.mark.slow
 def test_probe_measures_and_leaves_the_rng_alone():
     state = torch.get_rng_state()
     figures = P.probe_speed(["fp32", "fp32_channels_last"], "resnet18", (32, 32), batch=2, budget_s=0.1)
@@ -115,6 +116,7 @@ def test_probe_measures_and_leaves_the_rng_alone():
     assert torch.equal(state, torch.get_rng_state())
 
 
+@pytest.mark.slow
 def test_trainer_records_the_choice_and_prints_speed_and_eta(tiny_config, tmp_path, cache):
     """Real probe on this CPU: auto trains in fp32 unless the CPU has native bf16 that measured faster."""
     lines: list[str] = []

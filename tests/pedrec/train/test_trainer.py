@@ -17,6 +17,7 @@ def _state(path):
     return read_train_state(path)
 
 
+@pytest.mark.slow
 def test_resume_gives_identical_weights(tiny_config, tmp_path):
     quiet = lambda *_: None  # noqa: E731
     cfg = tiny_config(stages=STAGES, data={"val": []})

@@ -247,6 +247,7 @@ def test_hinges_move_the_mesh_like_the_lofted_convention(bodies):
     assert np.linalg.norm(v - knee, axis=1).min() < 0.08  # the mesh's knee is where the skeleton's is
 
 
+@pytest.mark.slow
 def test_sampling_covers_heights_ages_and_builds():
     bodies = [sample_anny_body(s) for s in range(200)]
     assert sample_anny_body(7) == sample_anny_body(7) and sample_anny_body(7) != sample_anny_body(8)

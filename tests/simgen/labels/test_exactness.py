@@ -78,6 +78,7 @@ def _label(plan, model, data, t, infos, renderer, use_rays=True, diagnostics=Non
     return out
 
 
+@pytest.mark.slow
 def test_projection_matches_rendered_markers(body_model):
     pos = np.array([0.3, -3.2, 1.2])
     cam = CameraPose(pos, look_at(pos, [0.0, 0.0, 1.0]), 55.0, W, H)

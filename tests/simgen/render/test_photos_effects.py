@@ -59,6 +59,7 @@ def _images(out: Path) -> list[bytes]:
         return [bytes(f["frames/image"][i]) for i in range(len(f["frames/image"]))]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scenario", ["circle", "c01"])
 def test_labels_are_byte_identical_with_and_without_photos_and_effects(tmp_path, scenario):
     on = tmp_path / "on"
