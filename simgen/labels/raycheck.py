@@ -1,6 +1,6 @@
 """Exact per-joint occlusion by ray casting: settles joints on silhouette edges for the labeller, and serves as
 the independent cross-check of the depth/segmentation labels in the tests. Geoms are hit with mujoco.mj_ray,
-skins (which mj_ray does not see) with their skinned triangles (simgen.labels.skins)."""
+skins (which mj_ray does not see) with their skinned triangles (simgen.labels.skin_hits)."""
 
 from __future__ import annotations
 
@@ -8,9 +8,10 @@ import mujoco
 import numpy as np
 
 from pedrec.geometry import project
-from simgen.labels.skins import SkinFrame, skin_vertices
-from simgen.labels.visibility import BACKGROUND, SCENERY, JointVisibility, classify_joint
+from simgen.labels.skin_hits import SkinFrame, skin_vertices
+from simgen.labels.visibility import JointVisibility, classify_joint
 from simgen.scene.camera import CameraPose
+from simgen.scene.owners import BACKGROUND, SCENERY
 
 #: The geom groups the renderer draws (MuJoCo's default: 0-2); the humanoid's collision geoms sit in 3.
 DRAWN_GROUPS = np.array([1, 1, 1, 0, 0, 0], dtype=np.uint8)

@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
-from pedrec.atomic import atomic_write
-from simgen.humanoid.bodies import Body
+from simgen.humanoid.bodies import Body, model_of
 from simgen.retarget.trajectory import Trajectory
 
 #: Camera azimuth relative to the mean facing direction: in front of the person, 50 degrees to their left.
@@ -32,7 +30,7 @@ def render_sheet(
     appearance_seed: int = 0,
     camera: str = "track",
 ) -> np.ndarray:
-    """The contact sheet as an (rows * H, cols * W, 3) uint8 BGR image; tile is (width, height) of one frame.
+    """The contact sheet as an (rows * H, cols * W, 3) uint8 RGB image; tile is (width, height) of one frame.
 
     camera "track" follows the pelvis (pose detail); "fixed" frames the whole path from one place, so the
     walking direction shows.
@@ -41,9 +39,6 @@ def render_sheet(
     import cv2
     import mujoco
 
-    from simgen.humanoid.appearance import sample_appearance
-    from simgen.humanoid.bodies.looks_adapter import sample_look
-    from simgen.humanoid.body import BodyParams
     from simgen.humanoid.joints import actor_qpos_slice
     from simgen.humanoid.mjcf import add_actor, scene_spec
 
@@ -52,7 +47,7 @@ def render_sheet(
     if camera not in ("track", "fixed"):
         raise ValueError(f"camera must be 'track' or 'fixed', got {camera!r}")
     scene = scene_spec(floor=True)
-    look = sample_appearance(appearance_seed) if isinstance(body, BodyParams) else sample_look(appearance_seed)
+    look = model_of(body).sample_appearance(appearance_seed, None)  # drawn from the seed alone
     add_actor(scene, body, look, prefix="p0/")
     model = scene.compile()
     data = mujoco.MjData(model)
@@ -80,7 +75,7 @@ def render_sheet(
             if camera == "track":
                 cam.lookat[:] = [traj.qpos[i, 0], traj.qpos[i, 1], 0.5 * body.height]
             renderer.update_scene(data, camera=cam)
-            img = cv2.cvtColor(renderer.render(), cv2.COLOR_RGB2BGR)
+            img = renderer.render().copy()
             frame = int(traj.frames[i]) if traj.frames is not None else int(i)
             label = f"#{frame}  {traj.times[i]:.2f}s"
             cv2.putText(img, label, (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 2, cv2.LINE_AA)
@@ -90,15 +85,3 @@ def render_sheet(
     finally:
         renderer.close()
     return sheet
-
-
-def write_png(image: np.ndarray, path: str | Path) -> Path:
-    """Write a BGR image as PNG atomically."""
-    import cv2
-
-    path = Path(path)
-    ok, buf = cv2.imencode(".png", image)
-    if not ok:
-        raise RuntimeError(f"could not encode PNG for {path}")
-    atomic_write(path, buf.tobytes())
-    return path

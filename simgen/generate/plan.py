@@ -14,15 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
-from simgen.episode import ActorPlan, EpisodePlan
-from simgen.humanoid.appearance import sample_appearance
-from simgen.humanoid.bodies import Body
-from simgen.humanoid.body import sample_body
+from simgen.generate.episode import ActorPlan, EpisodePlan
+from simgen.humanoid.bodies import Body, body_model
 from simgen.mocap.clip import Clip
 from simgen.mocap.procedural import MOTIONS
 from simgen.render.composite import PANORAMA_FOCAL, horizon_row, place_photo, warp_photo
 from simgen.render.effects import sample_effects
-from simgen.scene.actors import add_head_motion, find_clips, load_clip, place, retarget_frames
+from simgen.scene.actors import add_head_motion, find_clips, place, retarget_frames, scenario_clip
 from simgen.scene.camera import CameraPose, look_at
 from simgen.scene.lighting import apply_lighting, sample_lighting
 from simgen.scene.photos import load_photo_set, read_photo
@@ -95,13 +93,9 @@ def _body(cfg: ScenarioConfig, rng: np.random.Generator) -> tuple[Body, int, obj
     """An actor's body and appearance, drawn from their seed ranges with the scenario's body model."""
     bseed = int(rng.integers(cfg.actors.body_seeds[0], cfg.actors.body_seeds[1] + 1))
     aseed = int(rng.integers(cfg.actors.appearance_seeds[0], cfg.actors.appearance_seeds[1] + 1))
-    if cfg.humanoid.body_model == "anny":
-        from simgen.humanoid.bodies.anny import sample_anny_body
-        from simgen.humanoid.bodies.looks_adapter import sample_look
-
-        body = sample_anny_body(bseed)
-        return body, bseed, sample_look(aseed, body), aseed
-    return sample_body(bseed), bseed, sample_appearance(aseed), aseed
+    model = body_model(cfg.humanoid.body_model)
+    body = model.sample_body(bseed)
+    return body, bseed, model.sample_appearance(aseed, body), aseed
 
 
 def _clip_frames(cfg: ScenarioConfig, clip: Clip, rng: np.random.Generator) -> np.ndarray:
@@ -133,7 +127,7 @@ def _motion_clip(
     """A clip for one actor: a mocap file (share `clip_share`) or a built-in motion; returns (clip, action)."""
     if clips and rng.random() < cfg.actors.clip_share:
         path = clips[int(rng.integers(0, len(clips)))]
-        return load_clip(str(path), cfg.fps), "mocap"
+        return scenario_clip(str(path), cfg.fps), "mocap"
     name = names[int(rng.integers(0, len(names)))]
     if name == "trip_fall":  # a walk that the caller turns into a fall (_trip_and_fall)
         return _procedural("walk", cfg, rng), "trip_fall"

@@ -1,7 +1,7 @@
 """One episode: a planned scene (world, actors with trajectories, camera path) rendered and labelled.
 
 An EpisodePlan is pure data (what happens); render_episode turns it into frames and person records of
-a shard. Scenarios (simgen.planners) only make plans, so every scenario shares one exact labeller.
+a shard. Scenarios (simgen.generate.plan) only make plans, so every scenario shares one exact labeller.
 Photos (simgen.render.composite) and camera effects (simgen.render.effects) act on pixels only, after labelling.
 """
 
@@ -21,7 +21,7 @@ from simgen.humanoid.joints import actor_qpos_slice
 from simgen.humanoid.mjcf import add_actor
 from simgen.labels.labeler import ActorInfo, LabelSettings, actor_info, label_actor, owner_maps
 from simgen.labels.raycheck import RayTester, geom_owners
-from simgen.labels.skins import SkinFrame
+from simgen.labels.skin_hits import SkinFrame
 from simgen.render.composite import Backdrop, composite_sky
 from simgen.render.effects import CameraEffects, apply_effects
 from simgen.render.flow import FlowField
