@@ -193,13 +193,25 @@ def ladder_plot(results: dict[str, dict], guesses: dict[str, dict], path: Path) 
     ax2.set_ylabel("body phi MAE deg")
     ax2.set_ylim(bottom=0)
     ax2b.set_ylim(bottom=0)
-    for ax in (ax1, ax2):
-        ax.set_xticks(list(x))
+    rung_axes((ax1, ax2), rungs)
+    save_figure(fig, "The sim-to-real ladder: body orientation on real photographs (development half)", path)
+
+
+def rung_axes(axes, rungs: list[str]) -> None:
+    """One tick per rung, named at a slant, a light grid and a small legend on each panel."""
+    for ax in axes:
+        ax.set_xticks(list(range(len(rungs))))
         ax.set_xticklabels(rungs, rotation=30, ha="right", rotation_mode="anchor")
         ax.set_xlabel("rung")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="best")
-    fig.suptitle("The sim-to-real ladder: body orientation on real photographs (development half)")
+
+
+def save_figure(fig, title: str, path: Path) -> None:
+    """Title, lay out and write a figure as PNG atomically (a killed run leaves no half image)."""
+    import matplotlib.pyplot as plt
+
+    fig.suptitle(title)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.stem + ".tmp.png")

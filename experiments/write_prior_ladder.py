@@ -23,7 +23,9 @@ from write_ladder import (  # the random-init ladder's readers (this folder is o
     init_chain,
     paired_difference,
     real_phi_errors,
+    rung_axes,
     rung_result,
+    save_figure,
     street_phi_errors,
     weak_cases,
 )
@@ -135,18 +137,8 @@ def ladder_plot(results: dict[str, dict], intervals: dict[str, tuple[float, floa
     ax2.axhline(MILESTONE["mae"], color="green", ls=":", lw=1.2, label="milestone MAE 30 deg")
     ax2.set_ylabel("real body phi MAE deg")
     ax2.set_ylim(bottom=0)
-    for ax in (ax1, ax2):
-        ax.set_xticks(list(x))
-        ax.set_xticklabels(rungs, rotation=30, ha="right", rotation_mode="anchor")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
-    fig.suptitle("The prior ladder: body orientation on real photographs (development half, 49 persons)")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    tmp.replace(path)
+    rung_axes((ax1, ax2), rungs)
+    save_figure(fig, "The prior ladder: body orientation on real photographs (development half, 49 persons)", path)
 
 
 def _row(name: str, what: str, res: dict, bold: bool, training: str) -> str:
