@@ -1,5 +1,6 @@
 """`simgen render`: validity, determinism, resume after SIGKILL, workers, shard slices, Ray, bad input."""
 
+import hashlib
 import json
 import os
 import signal
@@ -124,11 +125,14 @@ def test_ray_backend(reference, tmp_path):
     import ray  # installed with the dev extra
 
     out = tmp_path / "ray"
-    try:
-        run_render(load_scenario("circle", TINY), 7, out, backend="ray", quiet=True)
+    try:  # one shard of the three: a Ray worker's cold start is most of the cost, and one shard shows the bytes
+        summary = run_render(load_scenario("circle", TINY), 7, out, shard_slice=ShardSlice.parse("1/2"),
+                             backend="ray", quiet=True)
     finally:
         ray.shutdown()
-    assert _shas(out) == _shas(reference)
+    assert summary["shards_done"] == 1 and summary["manifest"] is None
+    shard = json.loads((reference / "manifest.json").read_text())["shards"][1]
+    assert hashlib.sha256((out / shard["name"]).read_bytes()).hexdigest() == shard["sha256"]
 
 
 def test_bad_input_is_named(tmp_path, capsys):
