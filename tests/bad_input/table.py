@@ -1179,15 +1179,17 @@ if hasattr(os, "geteuid") and os.geteuid() != 0:  # root reads any file, so the 
 
 
 def _prior_file_setup(backbone: str, damage: str) -> Setup:
-    """`pedrec train` with model.pretrained = a damaged copy of a wheel's weights file (truncated, or another
-    network's file): one line naming the file, no run folder."""
+    """`pedrec train` with model.pretrained = a missing path, a damaged copy of a wheel's weights file (truncated) or
+    another network's file: one line naming the file, no run folder."""
 
     def setup(w: World, t: Path):
         from pedrec.nn.backbones import BACKBONES
 
         side = BACKBONES[backbone].min_input_size
         good = next(iter(BACKBONES[backbone].priors.values())).locate()
-        if damage == "truncated":
+        if damage == "missing":
+            bad = t / "gone" / good.name
+        elif damage == "truncated":
             bad = t / good.name
             bad.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
         elif backbone == "blazepose_full":  # the pose detector of the same wheel
@@ -1203,5 +1205,5 @@ def _prior_file_setup(backbone: str, damage: str) -> Setup:
 
 
 for _backbone in ("blazepose_full", "efficientnet_lite0"):
-    for _damage in ("truncated", "wrong_architecture"):
+    for _damage in ("missing", "truncated", "wrong_architecture"):
         case(f"prior-file-{_backbone}-{_damage}", _prior_file_setup(_backbone, _damage))
