@@ -25,13 +25,13 @@ source experiments/common.sh
 OUT=${PRIOR_OUT:-out/prior}
 RUNS=${RUNS:-runs/prior}
 mkdir -p "$OUT"
-CIRCLE_N=${PRIOR_CIRCLE_SHARDS:-64}
-ROM_N=${PRIOR_ROM_SHARDS:-96}
+CIRCLE_N=${PRIOR_CIRCLE_SHARDS:-32}
+ROM_N=${PRIOR_ROM_SHARDS:-48}
 VAL_N=${PRIOR_VAL_SHARDS:-10}
 WORKERS=${WORKERS:-2}
-PRIOR_EPOCHS=${PRIOR_EPOCHS:-6}
+PRIOR_EPOCHS=${PRIOR_EPOCHS:-4}
 PRIOR_EPOCH_SIZE=${PRIOR_EPOCH_SIZE:-2048}
-PRIOR_LONG_EPOCHS=${PRIOR_LONG_EPOCHS:-24}
+PRIOR_LONG_EPOCHS=${PRIOR_LONG_EPOCHS:-8}
 
 # Today's scale: the scenes' old resolution and camera distances.
 OLD_SCALE_CIRCLE=(--set render.width=480 --set render.height=360 --set "camera.distance_m=[2.0, 26.0]")
