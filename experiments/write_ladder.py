@@ -116,20 +116,23 @@ def paired_difference(
     return float(d.mean()), float(lo), float(hi)
 
 
+def paired_cell(e0: np.ndarray | None, e1: np.ndarray | None) -> str:
+    """A table cell: the mean change e1 - e0 with its paired 95 % interval and a verdict; "-" where the two runs
+    were not scored on the same persons."""
+    if e0 is None or e1 is None or len(e0) != len(e1):
+        return "-"
+    mean, lo, hi = paired_difference(e0, e1)
+    verdict = "better" if hi < 0 else "worse" if lo > 0 else "no clear change"
+    return f"{mean:+.1f} [{lo:+.1f}, {hi:+.1f}] ({verdict})"
+
+
 def neighbour_rows(runs: Path, results: dict[str, dict], labels: dict[str, float]) -> list[str]:
     """Markdown rows: each rung against the one below it, body phi MAE change on the street set and real persons."""
     rows, names = [], list(results)
     for r0, r1 in zip(names, names[1:], strict=False):
-        cells = []
-        for e0, e1 in ((street_phi_errors(runs / r0), street_phi_errors(runs / r1)),
-                       (real_phi_errors(results[r0]["persons"], labels),
-                        real_phi_errors(results[r1]["persons"], labels))):
-            if e0 is None or e1 is None or len(e0) != len(e1):
-                cells.append("-")
-                continue
-            mean, lo, hi = paired_difference(e0, e1)
-            verdict = "better" if hi < 0 else "worse" if lo > 0 else "no clear change"
-            cells.append(f"{mean:+.1f} [{lo:+.1f}, {hi:+.1f}] ({verdict})")
+        cells = [paired_cell(e0, e1) for e0, e1 in (
+            (street_phi_errors(runs / r0), street_phi_errors(runs / r1)),
+            (real_phi_errors(results[r0]["persons"], labels), real_phi_errors(results[r1]["persons"], labels)))]
         rows.append(f"| {r0} -> {r1} | {cells[0]} | {cells[1]} |")
     return rows
 

@@ -21,7 +21,7 @@ from write_ladder import (  # the random-init ladder's readers (this folder is o
     _manifest,
     ckpt_size,
     init_chain,
-    paired_difference,
+    paired_cell,
     real_phi_errors,
     rung_axes,
     rung_result,
@@ -88,16 +88,9 @@ def paired_rows(runs: Path, results: dict[str, dict], labels: dict[str, float]) 
     for r0, r1, what in PAIRS:
         if r0 not in results or r1 not in results:
             continue
-        cells = []
-        for e0, e1 in ((real_phi_errors(results[r0]["persons"], labels),
-                        real_phi_errors(results[r1]["persons"], labels)),
-                       (street_phi_errors(runs / r0), street_phi_errors(runs / r1))):
-            if e0 is None or e1 is None or len(e0) != len(e1):
-                cells.append("-")
-                continue
-            mean, lo, hi = paired_difference(e0, e1)
-            verdict = "better" if hi < 0 else "worse" if lo > 0 else "no clear change"
-            cells.append(f"{mean:+.1f} [{lo:+.1f}, {hi:+.1f}] ({verdict})")
+        cells = [paired_cell(e0, e1) for e0, e1 in (
+            (real_phi_errors(results[r0]["persons"], labels), real_phi_errors(results[r1]["persons"], labels)),
+            (street_phi_errors(runs / r0), street_phi_errors(runs / r1)))]
         rows.append(f"| {what} | {r0} -> {r1} | {cells[0]} | {cells[1]} |")
     return rows
 
