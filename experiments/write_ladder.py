@@ -149,6 +149,27 @@ def weak_cases(tables: dict) -> list[str]:
     return rows
 
 
+def data_section(data: dict[str, dict | None]) -> list[str]:
+    """Page lines: the rendered sets a ladder used (scenario, seed, size, frames, person-frames)."""
+    lines = ["", "## Data", "", "| set | scenario | seed | size | frames | person-frames |",
+             "|---|---|---|---|---|---|"]
+    for name, d in data.items():
+        if d:
+            lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['width']}x{d['height']} | {d['frames']} | "
+                         f"{d['person_frames']} |")
+    return lines
+
+
+def street_cases_section(best: str, tables: dict) -> list[str]:
+    """Page lines: the best rung on the street set per action and distance (none without its tables)."""
+    rows = weak_cases(tables)
+    if not rows:
+        return []
+    return ["", f"## The best rung ({best}) on the street set, per action and distance", "",
+            "| by | case | persons | body phi Acc(22.5) % | Acc(45) % | MAE deg | head phi Acc(22.5) % | MPJPE mm |",
+            "|---|---|---|---|---|---|---|---|", *rows]
+
+
 def ckpt_size(path: Path) -> str:
     """'last.pt is N MB' (or that it is not on this machine)."""
     return f"last.pt is {path.stat().st_size / 1e6:.0f} MB with its optimiser state" if path.is_file() else \
@@ -304,17 +325,7 @@ def main(argv: list[str] | None = None) -> int:
                  f"{_pct(PAPER_C01['body_phi_acc45'])} | {PAPER_C01['body_phi_mae']} | "
                  f"{_pct(PAPER_C01['head_phi_acc22_5'])} | | |")
     lines += ["", "Training time is wall time on 2 CPU cores shared with other work (the budget is the sample count).",
-              "", "## Data", "", "| set | scenario | seed | size | frames | person-frames |",
-              "|---|---|---|---|---|---|"]
-    for name, d in data.items():
-        if d:
-            lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['width']}x{d['height']} | {d['frames']} | "
-                         f"{d['person_frames']} |")
-    if rows := weak_cases(b["street_tables"]):
-        lines += ["", f"## The best rung ({best}) on the street set, per action and distance", "",
-                  "| by | case | persons | body phi Acc(22.5) % | Acc(45) % | MAE deg | head phi Acc(22.5) % | "
-                  "MPJPE mm |",
-                  "|---|---|---|---|---|---|---|---|", *rows]
+              *data_section(data), *street_cases_section(best, b["street_tables"])]
     labels = read_phi_labels(args.labels) if args.labels.is_file() else {}
     if len(results) > 1 and (rows := neighbour_rows(args.runs, results, labels)):
         lines += ["", "## What each rung changes, with its uncertainty", "",

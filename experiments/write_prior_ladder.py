@@ -20,14 +20,15 @@ from write_ladder import (  # the random-init ladder's readers (this folder is o
     PAPER_REAL,
     _manifest,
     ckpt_size,
+    data_section,
     init_chain,
     paired_cell,
     real_phi_errors,
     rung_axes,
     rung_result,
     save_figure,
+    street_cases_section,
     street_phi_errors,
-    weak_cases,
 )
 from write_results import _num, _pct
 from write_results import _optional_json as _json
@@ -270,16 +271,7 @@ def main(argv: list[str] | None = None) -> int:
                   "Real persons, body phi Acc(45) % / MAE deg / errors > 90 deg, and real 2D OKS AP, without and with",
                   "the flip test (the prediction of the mirrored crop merged in):", "",
                   "| rung | without | with | 2D AP without / with |", "|---|---|---|---|", *flip_rows]
-    lines += ["", "## Data", "", "| set | scenario | seed | size | frames | person-frames |",
-              "|---|---|---|---|---|---|"]
-    for name, d in data.items():
-        if d:
-            lines.append(f"| {name} | {d['scenario']} | {d['seed']} | {d['width']}x{d['height']} | {d['frames']} | "
-                         f"{d['person_frames']} |")
-    if rows := weak_cases(b["street_tables"]):
-        lines += ["", f"## The best rung ({best}) on the street set, per action and distance", "",
-                  "| by | case | persons | body phi Acc(22.5) % | Acc(45) % | MAE deg | head phi Acc(22.5) % | "
-                  "MPJPE mm |", "|---|---|---|---|---|---|---|---|", *rows]
+    lines += [*data_section(data), *street_cases_section(best, b["street_tables"])]
     sheet = args.runs / predictor / "sim2real" / "real_persons_orientation.png"
     if sheet.is_file():
         import cv2
