@@ -176,11 +176,22 @@ def ckpt_size(path: Path) -> str:
         "last.pt is not on this machine"
 
 
-def predict_command(checkpoint: Path, docs: Path) -> str:
+def predict_command(checkpoint: Path, docs: Path, data: Path = Path("out/ladder")) -> str:
     """The `pedrec predict` call that writes the committed predictions on the real persons."""
     return (f"pedrec predict ../shared/data/real_persons/images --checkpoint {checkpoint} "
             f"--boxes ../shared/data/real_persons/persons.json --flip-test --no-draw "
-            f"--by-id {docs}/sim2real/real_persons_predictions.json --out out/ladder/real_persons_predict")
+            f"--by-id {docs}/sim2real/real_persons_predictions.json --out {data}/real_persons_predict")
+
+
+def write_sheet(sheet: Path, path: Path) -> None:
+    """A sim2real contact sheet as a JPEG at most 1100 px wide, for the page."""
+    import cv2
+
+    img = cv2.imread(str(sheet))
+    scale = min(1.0, 1100 / img.shape[1])
+    small = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    path.parent.mkdir(exist_ok=True)
+    cv2.imwrite(str(path), small, [cv2.IMWRITE_JPEG_QUALITY, 80])
 
 
 def ladder_plot(results: dict[str, dict], guesses: dict[str, dict], path: Path) -> None:
@@ -342,13 +353,7 @@ def main(argv: list[str] | None = None) -> int:
     lines += ["", f"Renderer: {renderer}."]
     sheet = args.runs / best / "sim2real" / "real_persons_orientation.png"
     if sheet.is_file():
-        import cv2
-
-        img = cv2.imread(str(sheet))
-        scale = min(1.0, 1100 / img.shape[1])
-        small = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-        (args.out / "images").mkdir(exist_ok=True)
-        cv2.imwrite(str(args.out / "images" / "real_persons_orientation.jpg"), small, [cv2.IMWRITE_JPEG_QUALITY, 80])
+        write_sheet(sheet, args.out / "images" / "real_persons_orientation.jpg")
         lines += ["", f"## The best rung ({best}) on the real persons", "",
                   "Predicted body (yellow) and head (magenta) phi of all 104 persons; under each labelled person its "
                   "label and error (red above 90 deg):", "", "![orientation on real persons]"

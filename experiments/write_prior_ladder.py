@@ -23,12 +23,14 @@ from write_ladder import (  # the random-init ladder's readers (this folder is o
     data_section,
     init_chain,
     paired_cell,
+    predict_command,
     real_phi_errors,
     rung_axes,
     rung_result,
     save_figure,
     street_cases_section,
     street_phi_errors,
+    write_sheet,
 )
 from write_results import _num, _pct
 from write_results import _optional_json as _json
@@ -274,14 +276,7 @@ def main(argv: list[str] | None = None) -> int:
     lines += [*data_section(data), *street_cases_section(best, b["street_tables"])]
     sheet = args.runs / predictor / "sim2real" / "real_persons_orientation.png"
     if sheet.is_file():
-        import cv2
-
-        img = cv2.imread(str(sheet))
-        scale = min(1.0, 1100 / img.shape[1])
-        small = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-        (args.out / "images").mkdir(exist_ok=True)
-        cv2.imwrite(str(args.out / "images" / "prior_real_persons_orientation.jpg"), small,
-                    [cv2.IMWRITE_JPEG_QUALITY, 80])
+        write_sheet(sheet, args.out / "images" / "prior_real_persons_orientation.jpg")
         lines += ["", f"## {predictor} on the real persons", "",
                   "Predicted body (yellow) and head (magenta) phi of all 104 persons; under each labelled person its "
                   "label and error (red above 90 deg):", "",
@@ -290,11 +285,7 @@ def main(argv: list[str] | None = None) -> int:
     lines += ["", "## Predictions on all 104 real persons", "",
               f"`sim2real/real_persons_predictions.json` holds the body and head phi of every real person "
               f"(crop-relative, degrees, with the flip test) of `{predictor}`, made by the ladder script's last step:",
-              "", "```",
-              f"pedrec predict ../shared/data/real_persons/images --checkpoint {args.runs / predictor / 'last.pt'} "
-              "--boxes ../shared/data/real_persons/persons.json --flip-test --no-draw "
-              f"--by-id {args.out}/sim2real/real_persons_predictions.json --out {args.data}/real_persons_predict",
-              "```", "",
+              "", "```", predict_command(args.runs / predictor / "last.pt", args.out, args.data), "```", "",
               f"The checkpoint is not committed ({ckpt_size(args.runs / predictor / 'last.pt')}). It is rebuilt by "
               f"`bash {args.script} {rebuild}` (seed 0, every render seed fixed in the script; the priors come from "
               "the pinned wheels)."]
