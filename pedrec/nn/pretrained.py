@@ -56,13 +56,6 @@ def find_prior(spec: str, backbone: str) -> Prior | None:
     return None
 
 
-def resolve_pretrained(spec: str, backbone: str) -> Path:
-    """The local file of ``model.pretrained``: a prior's file (its own locate: a wheel, the hub cache) or the path
-    as given."""
-    prior = find_prior(spec, backbone)
-    return prior.locate() if prior is not None else Path(spec)
-
-
 def _targets(key: str) -> tuple[str, ...]:
     if key.startswith("backbone."):
         return (key,)
