@@ -22,7 +22,7 @@ import numpy as np
 
 from pedrec.codecs import IMAGENET_MEAN, IMAGENET_STD, encode_joints_3d
 from pedrec.geometry import body_direction_from_joints, direction_to_angles, head_direction_from_joints
-from pedrec.skeleton import BLAZEPOSE33, ROOT_JOINT, blazepose33_matrix
+from pedrec.skeleton import BLAZEPOSE33, ROOT_JOINT, blazepose33_matrix, from_blazepose33
 
 NAME = "builtin:blazepose"
 
@@ -48,7 +48,7 @@ class BlazePosePredictor:
         self.device = torch.device(device)
         self.net = landmark_network().to(self.device)
         self.input_size = NATIVE_SIZE
-        self.matrix = blazepose33_matrix()
+        self.parts = blazepose33_matrix() != 0  # the landmarks each PedRec joint is made of
         self._mean = IMAGENET_MEAN.reshape(1, 3, 1, 1)
         self._std = IMAGENET_STD.reshape(1, 3, 1, 1)
 
@@ -60,12 +60,11 @@ class BlazePosePredictor:
         lm = landmarks[:, : len(BLAZEPOSE33)].double().cpu().numpy()
         wl = world[:, : len(BLAZEPOSE33)].double().cpu().numpy()
         h, w = self.input_size
-        j2d = np.einsum("jl,nlc->njc", self.matrix, lm[..., :2]) / np.array([w, h])
+        j2d = from_blazepose33(lm[..., :2]) / np.array([w, h])
         vis_landmark = 1.0 / (1.0 + np.exp(-lm[..., 3]))
         # a joint made of several landmarks is as visible as the least visible of them
-        parts = self.matrix != 0
-        vis = np.stack([vis_landmark[:, parts[j]].min(axis=1) for j in range(parts.shape[0])], axis=1)
-        j3d = np.einsum("jl,nlc->njc", self.matrix, wl) * np.array([1.0, -1.0, 1.0]) * 1000.0
+        vis = np.stack([vis_landmark[:, p].min(axis=1) for p in self.parts], axis=1)
+        j3d = from_blazepose33(wl) * np.array([1.0, -1.0, 1.0]) * 1000.0
         j3d -= j3d[:, ROOT_JOINT : ROOT_JOINT + 1]
         body = _angles(body_direction_from_joints(j3d))
         head = _angles(head_direction_from_joints(j3d))

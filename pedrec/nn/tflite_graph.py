@@ -15,7 +15,7 @@ input size at run time, so other input sizes than the file's work wherever the g
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -486,8 +486,3 @@ class TFLiteGraph(nn.Module):
             raise InputError(f"{path}: not the expected architecture: no weights for {missing}", path=Path(path))
         self.load_state_dict(state, strict=True)
         return len(state)
-
-
-def conv_layers(graph: TFLiteGraph) -> Iterable[tuple[int, nn.Module]]:
-    """(index, module) of the graph's convolutions, in execution order."""
-    return ((k, m) for k, m in enumerate(graph.layers) if isinstance(m, _Conv))
