@@ -13,7 +13,8 @@
 #   photo_frozen     photo with the backbone frozen throughout (heads trained only)
 #   photo_partly     photo with the first three backbone stages frozen (frozen_stages: 3)
 #   photo_192        photo at 256x192 input         photo_128   photo at 128x128 input
-#   long         the best recipe, trained PRIOR_LONG_EPOCHS epochs (its predictions are committed)
+#   long         the best recipe, trained PRIOR_LONG_EPOCHS epochs (twice the others)
+#   longest      the best recipe, trained PRIOR_LONGEST_EPOCHS epochs (its predictions are committed)
 # Plus rows that train nothing: off-the-shelf BlazePose (builtin:blazepose), and every rung scored with and without
 # the flip test. Each rung is scored on the real persons (pedrec sim2real) and on the street set (SIM-C01 style).
 # Every step resumes: run it again after an interruption.
@@ -32,6 +33,7 @@ WORKERS=${WORKERS:-2}
 PRIOR_EPOCHS=${PRIOR_EPOCHS:-4}
 PRIOR_EPOCH_SIZE=${PRIOR_EPOCH_SIZE:-2048}
 PRIOR_LONG_EPOCHS=${PRIOR_LONG_EPOCHS:-8}
+PRIOR_LONGEST_EPOCHS=${PRIOR_LONGEST_EPOCHS:-20}
 
 # Today's scale: the scenes' old resolution and camera distances.
 OLD_SCALE_CIRCLE=(--set render.width=480 --set render.height=360 --set "camera.distance_m=[2.0, 26.0]")
@@ -127,7 +129,7 @@ score_readout() {  # the off-the-shelf BlazePose row
 
 RUNGS=("$@")
 [ ${#RUNGS[@]} -eq 0 ] && RUNGS=(bp lite0 photo photo_lofted photo_nophotos photo_nolight photo_frozen photo_partly
-  photo_192 photo_128 long)
+  photo_192 photo_128 long longest)
 render_val
 if [ "${RUNGS[*]}" = render ]; then  # every set, nothing trained (to render ahead of training)
   for look in photo today lofted nophotos nolight; do render_set "$look"; done
@@ -138,6 +140,7 @@ for rung in "${RUNGS[@]}"; do
   render_set "$look"
   epochs=$PRIOR_EPOCHS
   [ "$rung" = long ] && epochs=$PRIOR_LONG_EPOCHS
+  [ "$rung" = longest ] && epochs=$PRIOR_LONGEST_EPOCHS
   run=$RUNS/$rung
   set_recipe "$rung"
   train "$run" --config configs/sim2real_prior_cpu.yaml --set "out=$run" --set "data.train=$(train_sets "$look")" \

@@ -50,7 +50,8 @@ RUNGS: dict[str, str] = {
     "photo_partly": "photo, first three backbone stages frozen",
     "photo_192": "photo at 256x192 input",
     "photo_128": "photo at 128x128 input",
-    "long": "the best recipe, trained longest",
+    "long": "the best recipe, twice the samples",
+    "longest": "the best recipe, trained longest",
 }
 READOUT = "blazepose_readout"
 #: (reference, changed): the paired comparisons on the page, each one lever.
@@ -64,8 +65,9 @@ PAIRS: tuple[tuple[str, str, str], ...] = (
     ("photo", "photo_partly", "fine-tuned -> first three stages frozen"),
     ("photo", "photo_192", "input 256x256 -> 256x192"),
     ("photo", "photo_128", "input 256x256 -> 128x128"),
-    ("photo", "long", "training budget -> longest"),
-    (READOUT, "long", "off-the-shelf BlazePose -> the longest recipe"),
+    ("photo", "long", "training budget -> twice the samples"),
+    ("long", "longest", "training budget: twice -> longest"),
+    (READOUT, "longest", "off-the-shelf BlazePose -> the longest recipe"),
 )
 #: The milestone of the issue on the development half.
 MILESTONE = {"acc45": 0.80, "mae": 30.0, "gross": 4}
@@ -167,7 +169,7 @@ def main(argv: list[str] | None = None) -> int:
     labels = read_phi_labels(args.labels) if args.labels.is_file() else {}
     guesses = results[trained[0]]["constant_guesses"]
     best = min(trained, key=lambda r: results[r]["real_body_phi_mae"])
-    predictor = "long" if "long" in results else best
+    predictor = next((r for r in ("longest", "long") if r in results), best)
     intervals = {}
     for r in results:
         e = real_phi_errors(results[r]["persons"], labels)
@@ -208,8 +210,8 @@ def main(argv: list[str] | None = None) -> int:
         "`results.json` and the plot). Every rung trains PedRecNet (allocentric orientation,",
         "configs/sim2real_prior_cpu.yaml) from a prior whose weights come from a PyPI wheel, on rendered SIM-Circle +",
         "SIM-ROM person-frames mixed with the 116 COCO persons of coco_train_mini, with photometric augmentation, for",
-        "the same number of training samples (except `long`), on 2 CPU cores. Each rung changes one thing against the",
-        "rung it is compared with below. Real photographs: the 49 persons of the development half of",
+        "the same number of training samples (except `long` and `longest`), on 2 CPU cores. Each rung changes one",
+        "thing against the rung it is compared with below. Real photographs: the 49 persons of the development half of",
         "../shared/data/real_persons (body phi labelled by eye, about +-20 deg, crop-relative); they are never",
         "trained on and only choose between finished runs. Street set: a SIM-C01-style validation set in the",
         "realistic look at the new c01 default (1280x960; other seeds, bodies, appearances and clips than training).",

@@ -4,6 +4,7 @@ cycles; no upward imports (each package's children in layers, see LAYERS)."""
 from __future__ import annotations
 
 import ast
+import functools
 import importlib.util
 import pkgutil
 import re
@@ -112,8 +113,9 @@ def _type_checking_nodes(tree: ast.AST) -> set[int]:
     return out
 
 
-def import_graph() -> dict[str, set[str]]:
-    """Module -> the project modules it imports (see the note above)."""
+@functools.cache
+def import_graph() -> dict[str, frozenset[str]]:
+    """Module -> the project modules it imports (see the note above); built once per test process."""
     mods = _module_files()
 
     def known(name: str) -> str | None:
@@ -121,7 +123,7 @@ def import_graph() -> dict[str, set[str]]:
             name = name.rpartition(".")[0]
         return name or None
 
-    graph: dict[str, set[str]] = {}
+    graph: dict[str, frozenset[str]] = {}
     for mod, path in mods.items():
         tree = ast.parse(path.read_text(), str(path))
         skip = _type_checking_nodes(tree)
@@ -143,7 +145,7 @@ def import_graph() -> dict[str, set[str]]:
                     if target:
                         targets.add(target)
         targets.discard(mod)
-        graph[mod] = targets
+        graph[mod] = frozenset(targets)
     return graph
 
 

@@ -15,6 +15,8 @@ from tests.conftest import REPO_ROOT
 ENV_KEYS = {"cpu", "cpu_capability", "cpu_bf16_supported", "cpu_count", "threads", "torch", "gpu", "precision",
             "channels_last", "device"}
 
+#: One person in a bare scene: the smoke run checks the output, not the figures.
+ONE_PERSON = ["--set", "actors.count=[1, 1]", "--set", "environment.props={}"]
 #: script -> (its smallest settings, slow?)
 SMALLEST: dict[str, tuple[list[str], bool]] = {
     "model_speed": (["--backbone", "resnet18", "--batch", "2", "--size", "64x64", "--deconv", "8", "--iterations",
@@ -23,11 +25,12 @@ SMALLEST: dict[str, tuple[list[str], bool]] = {
                           "--variants", "bins_ce", "softargmax_l1_linear", "--precision", "fp32"], True),
     "retarget_speed": (["--max-frames", "10", "--rounds", "1"], False),
     "train_throughput": (["--steps", "1", "--warmup", "0", "--batch", "2", "--height", "64", "--width", "32",
-                          "--deconv-channels", "8", "--precision", "fp32", "--channels-last", "off"], True),
-    "render_throughput": (["--frames", "2", "--vs-old-scale"], True),
+                          "--deconv-channels", "8", "--precision", "fp32", "--channels-last", "off",
+                          "--threads", "1"], True),
+    "render_throughput": (["--frames", "2", "--vs-old-scale", *ONE_PERSON], True),
     "looks_paint": (["--bodies", "1", "--size", "256"], True),
     "render_memory": (["--frames", "8", "--episode-frames", "4", "--every", "2", "--set", "render.width=96",
-                       "--set", "render.height=72"], True),
+                       "--set", "render.height=72", *ONE_PERSON], True),
 }
 
 

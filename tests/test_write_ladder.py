@@ -133,3 +133,13 @@ def test_prior_ladder_page_rows_levers_flip_table_and_anchor(tmp_path, write_pri
     assert "| renders: today's scale -> photo scale | bp -> photo | -10.0 [-10.0, -10.0] (better) | - |" in page
     assert "| photo | 50.0 / 33.0 / 7 | 40.0 / 30.0 / 20 | 0.600 / 0.100 |" in page
     assert (docs / "images" / "prior_ladder.png").stat().st_size > 0
+    # the longest-trained rung gives the predictions even where a shorter one scores better
+    _run(runs, "long", mae=25.0, epochs=12)
+    _run(runs, "longest", mae=28.0, epochs=30)
+    assert write_prior_ladder.main(["--runs", str(runs), "--data", str(tmp_path / "none"), "--out", str(docs),
+                                    "--anchor", str(anchor), "--notes", str(tmp_path / "none.md"),
+                                    "--labels", str(tmp_path / "labels.json")]) == 0
+    summary = json.loads((docs / "results.json").read_text())
+    assert summary["best_rung"] == "long" and summary["predictions_from"] == "longest"
+    assert "| training budget: twice -> longest | long -> longest | +3.0 [+3.0, +3.0] (worse) |" in (
+        docs / "results.md").read_text()

@@ -45,6 +45,7 @@ def reference(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_render_is_valid_and_labelled(reference):
     s = validate_dataset(reference)
     assert s.shards == 3 and s.frames == 9 and s.records >= 9
@@ -135,6 +136,7 @@ def test_ray_backend(reference, tmp_path):
     assert hashlib.sha256((out / shard["name"]).read_bytes()).hexdigest() == shard["sha256"]
 
 
+@pytest.mark.slow
 def test_bad_input_is_named(tmp_path, capsys):
     assert simgen_main(["render", "--scenario", "nowhere", "--out", str(tmp_path / "a")]) == 1
     assert "unknown scenario 'nowhere'" in capsys.readouterr().err
@@ -169,6 +171,7 @@ def test_bad_input_is_named(tmp_path, capsys):
         run_render(load_scenario("circle", TINY + ["shards=1"]), 2, out, quiet=True)
 
 
+@pytest.mark.slow
 def test_optional_depth_and_segmentation_maps(tmp_path):
     import h5py
 

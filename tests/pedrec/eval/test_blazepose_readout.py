@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from pedrec.eval.inference import load_predictor
 from pedrec.eval.sim2real import sim2real_check
 
 
+@pytest.mark.slow
 def test_blazepose_readout_scores_real_photographs(shared_data, tmp_path):
     predictor, extra = load_predictor("builtin:blazepose")
     assert extra == {} and predictor.input_size == (256, 256) and predictor.orientation_frame == "allocentric"

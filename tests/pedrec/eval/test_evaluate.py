@@ -398,6 +398,7 @@ def test_real_orientation_scores_labelled_persons_beside_constant_guesses(shared
         real_orientation(Oracle(shown), persons, {"p999": 10.0})
 
 
+@pytest.mark.slow
 def test_sim2real_cli_writes_figures_table_and_sheet(shared_data, tiny_checkpoint, tmp_path):
     from pedrec.cli import main
 
@@ -425,6 +426,7 @@ def test_decode_report_spec_and_predict_modules_import_without_torch():
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 
 
+@pytest.mark.slow
 def test_eval_cli_on_real_specs_fills_2d_keys(shared_data, tiny_checkpoint, tmp_path):
     from pedrec.cli import main
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 import torch
 
 from pedrec.nn.config import ModelConfig
@@ -19,6 +20,7 @@ def _task_sum(model: PedRecNet, loss: PedRecLoss, images: torch.Tensor, batch: d
     return sum(float(parts[t]) for t in ("joints_2d", "joints_3d", "visibility", "orientation"))
 
 
+@pytest.mark.slow
 def test_tiny_batch_overfits():
     torch.manual_seed(0)
     cfg = ModelConfig(backbone="resnet18", input_height=64, input_width=64, deconv_channels=32)

@@ -54,6 +54,7 @@ def _batches(loader, sampler, epoch):
     return [b for b in loader]
 
 
+@pytest.mark.slow
 def test_loader_is_deterministic_for_any_worker_count(tiny_dataset, tiny_dataset_b):
     def build(workers):
         cfg = DataConfig(train=[DatasetConfig(path=str(tiny_dataset), name="a"),

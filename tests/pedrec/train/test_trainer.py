@@ -44,6 +44,7 @@ def test_resume_gives_identical_weights(tiny_config, tmp_path):
     assert first["frozen"] and first["peak_lrs"]["backbone_decay"] == 0.0
 
 
+@pytest.mark.slow
 def test_run_folder_protocol_metrics_and_tensorboard(tiny_config, tmp_path):
     out = tmp_path / "run"
     cfg = tiny_config(tensorboard=True, model={"orientation_frame": "allocentric"})
@@ -89,6 +90,7 @@ def test_cli_train_with_set_and_stage_tasks(tiny_dataset, tmp_path):
     assert pedrec_main(["train", "--config", str(path), "--out", str(tmp_path / "x")]) == 1  # missing dataset
 
 
+@pytest.mark.slow
 def test_init_loss_weights_carries_the_learnt_sigmas_across_a_warm_restart(tiny_config, tmp_path):
     quiet = lambda *_: None  # noqa: E731
     train(tiny_config(data={"val": []}), tmp_path / "a", log=quiet)

@@ -21,6 +21,8 @@ from simgen.scene.camera import CameraPose, look_at, xmat_to_quat
 from simgen.scene.world import EnvironmentParams, Prop
 
 W, H = 640, 480
+#: Supersampling of the marker renders: a 2x frame puts ~40 pixels on a marker, enough for a 0.1 px centroid.
+MARKER_SS = 2
 
 
 @pytest.fixture(params=["anny", "lofted"])  # Anny with simgen.humanoid.looks: hair, hats, bags too
@@ -100,7 +102,7 @@ def test_projection_matches_rendered_markers(body_model):
     mmodel = spec.compile()
     mdata = mujoco.MjData(mmodel)
     errors = []
-    with FrameRenderer(mmodel, RenderSettings(W * 4, H * 4, shadow_size=0, depth=False)) as r:
+    with FrameRenderer(mmodel, RenderSettings(W * MARKER_SS, H * MARKER_SS, shadow_size=0, depth=False)) as r:
         for t in range(2):
             pose_frame(model, data, plan, t)
             sites = data.site_xpos[actor_infos(model, plan)[0].site_ids].copy()
@@ -112,7 +114,7 @@ def test_projection_matches_rendered_markers(body_model):
                 _, seg, _ = r.render(mdata, CAMERA_NAME)
                 rows, cols = np.nonzero(seg[..., 0] == 0)
                 assert rows.size > 20, f"marker of joint {j} not rendered"
-                centroid = np.array([cols.mean() + 0.5, rows.mean() + 0.5]) / 4.0  # 4x supersampled frame
+                centroid = np.array([cols.mean() + 0.5, rows.mean() + 0.5]) / MARKER_SS
                 errors.append(np.linalg.norm(centroid - uv[j]))
     rms = float(np.sqrt(np.mean(np.square(errors))))
     assert rms < 0.25, f"projection vs rendered marker RMS {rms:.3f} px"
@@ -150,6 +152,7 @@ def test_rotating_actor_changes_phi_by_exactly_d_and_head_tilt_raises_theta(body
     assert recs[-1]["body_orientation"][0] == pytest.approx(recs[len(yaws) - 1]["body_orientation"][0], abs=1e-6)
 
 
+@pytest.mark.slow
 def test_occlusion_flags_agree_with_ray_test(body_model):
     props = [
         Prop("car", 1.5, 2.0, 0.0, 1.0, (0.6, 0.1, 0.1)),

@@ -97,6 +97,7 @@ def test_props_behind_the_people_give_way_to_the_photo_and_props_in_front_stay()
     assert not green[owner >= 0].any(), "the person stays rendered"
 
 
+@pytest.mark.slow
 def test_the_shadows_of_the_people_fall_on_the_photo_under_a_low_sun():
     cfg = load_scenario("circle", SETS + ["actors.count=[2, 2]", "camera.height_m=[2.5, 2.5]", "render.width=320",
                                           "render.height=240", "actors.circle_radius_m=[1.5, 1.5]"])
@@ -136,6 +137,7 @@ def test_backdrops_are_only_the_photos_with_ground_to_stand_on(tmp_path):
     assert plain.backdrops == plain.backgrounds == ("a.jpg", "b.png")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", ["backdrop", "world"])
 def test_photo_modes_keep_the_labels_of_the_same_seed(tmp_path, mode):
     """The pixels-only promise, per mode, on c01 (street: sidewalks, cars, buildings)."""

@@ -185,6 +185,7 @@ def test_bad_photo_folders_are_refused_before_rendering(tmp_path, capsys):
     assert resolve_dir("assets/photos") == PHOTOS
 
 
+@pytest.mark.slow
 def test_old_datasets_without_the_field_still_read(tmp_path):
     out = tmp_path / "old"
     run_render(load_scenario("circle", TINY + OFF + ["episodes_per_shard=1", "frames_per_episode=1"]), 2, out,

@@ -82,6 +82,7 @@ def test_cli_retarget_user_errors(tmp_path: Path, capsys: pytest.CaptureFixture)
     assert not (tmp_path / "t.npz").exists()
 
 
+@pytest.mark.slow
 def test_cli_preview_writes_png(tmp_path: Path) -> None:
     import cv2
 

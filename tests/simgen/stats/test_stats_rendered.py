@@ -9,10 +9,12 @@ from simgen.stats.labels import from_pedrec
 
 # Small frames and near cameras keep the test quick; the orientation coverage is what is under test. Six episodes
 # of 64 frames (each actor's frames spread over one lap) cover phi as evenly as 16 of 24 did (seeds 11-13: body
-# entropy >= 0.992 either way) at 60% of the cost: fewer scenes to build and bodies to dress.
+# entropy >= 0.992 either way) at 60% of the cost: fewer scenes to build and bodies to dress. The lofted bodies
+# (the planner's orientations do not depend on the body model) take 60% of the time of skinned Anny bodies.
 SMALL = ["render.width=128", "render.height=96", "render.shadow_size=0", "shards=1", "episodes_per_shard=6",
          "frames_per_episode=64", "actors.count=[3, 4]", "camera.distance_m=[4, 9]", "camera.fovy_deg=[60, 70]",
-         "labels.min_visible_pixels=15", "environment.props={}", "sensor.noise_std=[0, 0]", "sensor.blur_share=0"]
+         "labels.min_visible_pixels=15", "environment.props={}", "sensor.noise_std=[0, 0]", "sensor.blur_share=0",
+         "humanoid.body_model=lofted"]
 
 
 @pytest.mark.slow

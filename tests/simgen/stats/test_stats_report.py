@@ -38,6 +38,7 @@ def report(tmp_path_factory, constructed_dataset, circle_dataset, shared_data):
     return out, result
 
 
+@pytest.mark.slow
 def test_report_files_and_pngs(report):
     out, result = report
     for name in ("report.md", "report.html", "stats.json"):
@@ -109,6 +110,7 @@ def test_stats_json_numbers(report):
     assert "| box_h [px] p10 / median / p90 | " in md and " 52 / 100 / 148 |" in md
 
 
+@pytest.mark.slow
 def test_cli_stats(tmp_path, circle_dataset, capsys):
     out = tmp_path / "cli"
     rc = main(["stats", f"circle={circle_dataset}", "--out", str(out), "--thumbnails", "2"])

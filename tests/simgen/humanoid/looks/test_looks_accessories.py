@@ -21,6 +21,7 @@ def _check(acc, mesh):
     assert np.isfinite(acc.vertices).all()
 
 
+@pytest.mark.slow
 def test_many_looks_build_valid_accessories_on_adult_and_child(adult_mesh, child_mesh):
     names = set()
     for mesh, ages in ((adult_mesh, (35, 75)), (child_mesh, (7,))):

@@ -39,6 +39,7 @@ def test_500_seeds_give_500_visibly_different_looks():
     assert len({s[11:] for s in full}) >= 350  # 391 at the time of writing
 
 
+@pytest.mark.slow
 def test_options_are_all_used_and_valid():
     looks = [sample_look(s) for s in range(1500)]
     for field, allowed in (("top.kind", L.TOP_KINDS), ("bottom.kind", L.BOTTOM_KINDS), ("shoes.kind", L.SHOE_KINDS),
@@ -61,6 +62,7 @@ def test_options_are_all_used_and_valid():
     assert set(L.PRINTS) <= prints
 
 
+@pytest.mark.slow
 def test_skin_spans_the_human_range_and_hair_follows_it():
     looks = [sample_look(s) for s in range(800)]
     lum = np.array([np.dot(x.skin.rgb, [0.3, 0.59, 0.11]) for x in looks])
