@@ -99,6 +99,14 @@ class Trainer:
         self.device = resolve_device(cfg.device, self.dist.local_rank)
         if self.device.type == "cuda":
             torch.cuda.set_device(self.device)
+        # The data opens first: a bad dataset fails before the precision probe and the model are built. Its
+        # samplers have their own seeded generators, so the order leaves the initial weights as they were.
+        pin = self.device.type == "cuda"
+        size = cfg.model.input_size
+        frame = cfg.model.orientation_frame  # the targets are in the model's orientation frame
+        self.train_data: TrainData = build_train_data(cfg.data, size, cfg.augment, cfg.seed, frame,
+                                                      self.dist.rank, self.dist.world, pin)
+        self.val = build_val_loader(cfg.data, size, frame, pin) if self.dist.is_main else None
         self.precision = self._choose_precision()
         self.channels_last = self.precision.channels_last
         self.autocast = autocast_factory(self.precision.precision, self.device)
@@ -119,12 +127,6 @@ class Trainer:
         self.optimizer = build_optimizer(self.model, self.loss.parameters(), o.weight_decay, o.betas, o.eps)
         amp = self.precision.precision == "amp" and self.device.type == "cuda"
         self.scaler = torch.amp.GradScaler("cuda") if amp else None
-        pin = self.device.type == "cuda"
-        size = self.model_config.input_size
-        frame = self.model_config.orientation_frame  # the targets are in the model's orientation frame
-        self.train_data: TrainData = build_train_data(cfg.data, size, cfg.augment, cfg.seed, frame,
-                                                      self.dist.rank, self.dist.world, pin)
-        self.val = build_val_loader(cfg.data, size, frame, pin) if self.dist.is_main else None
         self.plans: list[EpochPlan] = epoch_plans(cfg.stages)
         bs = cfg.data.batch_size
         n = len(self.train_data.sampler)
