@@ -19,9 +19,11 @@ $(VENV)/.installed: pyproject.toml
 render: setup
 	$(BIN)/simgen render --scenario circle
 
-# -n auto: one pytest-xdist worker per CPU core; the slow tests start first (tests/conftest.py).
+# -n auto: one pytest-xdist worker per CPU core; --dist loadfile: each test file on one worker, so module and
+# session fixtures (rendered datasets, the bad-input world) are built once, not once per worker; the files with
+# slow tests start first (tests/conftest.py).
 test: setup
-	$(BIN)/python -m pytest -n auto
+	$(BIN)/python -m pytest -n auto --dist loadfile
 
 lint: setup
 	$(BIN)/ruff check .

@@ -16,7 +16,8 @@ SHARED_DIR = (REPO_ROOT / ".." / "shared").resolve()
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """Tests marked slow run first, the rest keep their order: with several workers (``make test``: pytest-xdist
-    ``-n auto``) the longest tests start early instead of leaving one worker busy at the end."""
+    ``-n auto --dist loadfile``, files in the order of their first test) the longest tests start early instead of
+    leaving one worker busy at the end."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
