@@ -15,6 +15,7 @@ As a PedRecNet backbone: the features are the decoder's stride-4 map, the embedd
 
 from __future__ import annotations
 
+import copy
 import json
 from functools import cache
 from pathlib import Path
@@ -45,9 +46,14 @@ NUM_LANDMARKS = 39  # 33 body landmarks and 6 auxiliary ones
 
 
 @cache
-def graph_spec() -> GraphSpec:
-    """The whole graph (all five outputs), from the shipped spec."""
+def _shipped_spec() -> GraphSpec:
     return GraphSpec.from_dict(json.loads(SPEC_FILE.read_text()))
+
+
+def graph_spec() -> GraphSpec:
+    """The whole graph (all five outputs), from the shipped spec: a copy of the one parsed once, so that a caller
+    changing it changes nothing for the next."""
+    return copy.deepcopy(_shipped_spec())
 
 
 def weights_file() -> Path:

@@ -11,7 +11,7 @@ import torch
 
 from pedrec.errors import InputError
 from pedrec.nn.backbones import blazepose
-from pedrec.nn.tflite_graph import GraphSpec, TFLiteGraph, read_graph_spec, read_weights
+from pedrec.nn.tflite_graph import SUPPORTED_OPS, GraphSpec, TFLiteGraph, read_graph_spec, read_weights
 from tests.conftest import REPO_ROOT
 
 PHOTO = REPO_ROOT / "scenes" / "assets" / "photos" / "single" / "beam.jpg"
@@ -118,3 +118,6 @@ def test_unsupported_operator_is_named(tmp_path):
     bad["ops"][0]["op"] = "SOFTMAX"
     with pytest.raises(ValueError, match="operator SOFTMAX is not supported"):
         TFLiteGraph(GraphSpec.from_dict(bad))
+    # the changed copy stays the caller's: the next spec builds (the parsed spec is cached)
+    assert {op.op for op in blazepose.graph_spec().ops} <= set(SUPPORTED_OPS)
+    TFLiteGraph(blazepose.graph_spec())
