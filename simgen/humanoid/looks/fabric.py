@@ -14,6 +14,7 @@ import cv2
 import numpy as np
 
 from simgen.humanoid.looks.look import Fabric
+from simgen.readonly import read_only
 
 
 @functools.lru_cache(maxsize=4)
@@ -28,7 +29,7 @@ def noise_bank(work: int) -> dict[str, np.ndarray]:
 
     fine = cv2.GaussianBlur(rng.standard_normal((s, s)).astype(np.float32), (0, 0), 0.7) * 2.2
     streak = cv2.resize(rng.standard_normal((s // 16, s)).astype(np.float32), (s, s), interpolation=cv2.INTER_LINEAR)
-    return {"fine": fine, "mid": field(s // 12), "low": field(s // 96) * 0.8, "streak": streak}
+    return read_only({"fine": fine, "mid": field(s // 12), "low": field(s // 96) * 0.8, "streak": streak})
 
 
 class Noise:
@@ -86,7 +87,7 @@ def pattern_tile(pattern: str, seed: int, n: int = 96) -> np.ndarray:
         b = cv2.resize(np.tile(b, (3, 3)), (3 * n, 3 * n), interpolation=cv2.INTER_CUBIC)[n:2 * n, n:2 * n]
         ch0 = (a > 0.15).astype(np.float32)
         ch1 = ((b > 0.6) & (a <= 0.15)).astype(np.float32)
-    return np.stack([ch0, ch1], axis=2)
+    return read_only(np.stack([ch0, ch1], axis=2))
 
 
 def _sample_tile(tile: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -225,7 +226,7 @@ def print_art(kind: str, seed: int, h: int = 96, w: int = 128) -> np.ndarray:
                 cv2.line(img, (x - s, y + s), (x + s, y - s), 255, int(rng.integers(2, 6)), cv2.LINE_AA)
         if rng.random() < 0.5:
             text_line(_word(rng), int(0.85 * h), 0.7)
-    return img.astype(np.float32) / 255.0
+    return read_only(img.astype(np.float32) / 255.0)
 
 
 def fabric_image(fab: Fabric, width_m: float, z_top: float, height_m: float, size: int = 128) -> np.ndarray:

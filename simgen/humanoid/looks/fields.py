@@ -20,6 +20,7 @@ import numpy as np
 
 from simgen.humanoid.looks.body_mesh import REGION_INDEX, BodyMesh
 from simgen.humanoid.looks.uvraster import TexelGeometry, mesh_normals, texel_geometry
+from simgen.readonly import read_only
 
 _R = REGION_INDEX
 ARM_REGIONS = {s: (_R[f"{s}_upper_arm"], _R[f"{s}_forearm"], _R[f"{s}_hand"]) for s in ("left", "right")}
@@ -208,7 +209,7 @@ def _concavity(mesh: BodyMesh) -> np.ndarray:
     c = (lap * n).sum(1) / elen.clip(1e-5)
     for _ in range(4):
         c = 0.5 * c + 0.5 * smooth(c)
-    return np.clip(c * 1.8, 0.0, 1.0).astype(np.float32)
+    return read_only(np.clip(c * 1.8, 0.0, 1.0).astype(np.float32))
 
 
 @dataclass(frozen=True, eq=False)

@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 
 from simgen.humanoid.looks.body_mesh import BodyMesh
+from simgen.readonly import read_only
 
 _SHIFT = 4  # sub-pixel bits for cv2.fillConvexPoly
 
@@ -126,4 +127,4 @@ def texel_geometry(mesh: BodyMesh, size: int) -> TexelGeometry:
 
 @functools.lru_cache(maxsize=8)
 def mesh_normals(mesh: BodyMesh) -> np.ndarray:  # BodyMesh hashes by identity
-    return vertex_normals(mesh.vertices, mesh.faces)
+    return read_only(vertex_normals(mesh.vertices, mesh.faces))

@@ -15,6 +15,7 @@ from simgen.humanoid import looks
 from simgen.humanoid.bodies.anny.body import AnnyBody, age_years
 from simgen.humanoid.bodies.lofted.appearance import Appearance
 from simgen.humanoid.looks.body_mesh import REGIONS, BodyMesh
+from simgen.readonly import read_only
 
 
 def anny_look(seed: int, body: AnnyBody | None = None) -> looks.Look:
@@ -123,7 +124,7 @@ def paint_classes(mesh: BodyMesh, size: int = 512) -> np.ndarray:
             shifted = np.roll(img, step, axis=axis)
             gap = (img == 255) & (shifted != 255)
             img[gap] = shifted[gap]
-    return img
+    return read_only(img)
 
 
 def flat_texture(app: Appearance, mesh: BodyMesh, size: int = 512) -> np.ndarray:

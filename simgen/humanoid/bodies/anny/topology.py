@@ -12,6 +12,7 @@ import numpy as np
 
 from simgen.humanoid.bodies.anny.basis import PHENOTYPES, AnnyBasis, load_basis
 from simgen.humanoid.skeleton import BODY_NAMES
+from simgen.readonly import read_only
 
 #: Anny's frame -> the skeleton's: x forward = Anny's -y, y left = Anny's +x, z up.
 ANNY_TO_SKELETON = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
@@ -80,13 +81,13 @@ def topology() -> dict[str, np.ndarray]:
     w /= w.sum(axis=1, keepdims=True)
     dominant = order[:, 0]
     mean_v, mean_b = to_skeleton_frame(*basis.rest_shape({p: 0.5 for p in PHENOTYPES}))
-    return {
+    return read_only({
         "body_index": body_index,
         "weights": w,
         "weight_body": order,
         "dominant": dominant,
         **landmark_vertices(basis, mean_v, mean_b),
-    }
+    })
 
 
 def to_skeleton_frame(v: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
