@@ -76,7 +76,7 @@ LAYERS: dict[str, list[tuple[str, ...]]] = {
     "pedrec": [("errors",), ("atomic", "skeleton", "codecs", "config", "machine", "cli_common", "boxes"),
                ("geometry", "draw"), ("dataset",), ("transforms",), ("nn",), ("eval",),
                ("predict", "export", "train"), ("commands",), ("cli",)],
-    "simgen": [("mocap", "humanoid"), ("retarget",), ("scene",), ("render",), ("labels",),
+    "simgen": [("readonly",), ("mocap", "humanoid"), ("retarget",), ("scene",), ("render",), ("labels",),
                ("generate", "export", "stats"), ("show",), ("commands",), ("cli",)],
     "simgen.mocap": [("errors", "quaternion", "rig"), ("clip",), ("bvh",), ("amc", "procedural"), ("sources",)],
     "simgen.humanoid": [("joints", "cache"), ("skeleton",), ("frames", "looks"), ("bodies",), ("mjcf",)],
