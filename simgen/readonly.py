@@ -1,4 +1,4 @@
-"""Read-only views for values that a cache hands out to every caller."""
+"""Marking values read-only that a cache hands out to every caller."""
 
 from __future__ import annotations
 
