@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from simgen.readonly import read_only_cache
 from simgen.scene.scenario_config import SCENES_DIR
 
 IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png")
@@ -101,13 +102,11 @@ def load_photo_set(folder: str) -> PhotoSet:
     return PhotoSet(root, backgrounds, horizons, textures, skies, no_ground)
 
 
-@functools.lru_cache(maxsize=64)
+@read_only_cache(maxsize=64)
 def _read(path: str) -> np.ndarray:
     from pedrec.dataset.imageio import read_image_file
 
-    img = read_image_file(path)  # FileNotFoundError names a missing or unreadable file
-    img.setflags(write=False)
-    return img
+    return read_image_file(path)  # FileNotFoundError names a missing or unreadable file
 
 
 def read_photo(photos: PhotoSet, rel: str) -> np.ndarray:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from simgen.humanoid.looks.fabric import noise_bank, pattern_tile, print_art
-from simgen.readonly import read_only
+from simgen.readonly import read_only, read_only_cache
 
 
 def test_read_only_marks_nested_arrays_and_returns_the_value():
@@ -15,6 +15,21 @@ def test_read_only_marks_nested_arrays_and_returns_the_value():
         assert not x.flags.writeable
         with pytest.raises(ValueError, match="read-only"):
             x[0] = 5
+
+
+def test_read_only_cache_computes_once_and_hands_out_the_same_read_only_value():
+    calls = []
+
+    @read_only_cache(maxsize=2)
+    def make(n: int) -> dict[str, np.ndarray]:
+        """Doc."""
+        calls.append(n)
+        return {"x": np.zeros(n)}
+
+    first = make(3)
+    assert make(3) is first and calls == [3]
+    assert not first["x"].flags.writeable
+    assert make.__doc__ == "Doc." and make.cache_info().currsize == 1
 
 
 @pytest.mark.parametrize("make", [lambda: pattern_tile("floral", 3), lambda: print_art("logo", 3),

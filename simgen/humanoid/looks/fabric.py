@@ -8,16 +8,14 @@ with OpenCV's own Hershey vector fonts and shapes, no image assets.
 
 from __future__ import annotations
 
-import functools
-
 import cv2
 import numpy as np
 
 from simgen.humanoid.looks.look import Fabric
-from simgen.readonly import read_only
+from simgen.readonly import read_only_cache
 
 
-@functools.lru_cache(maxsize=4)
+@read_only_cache(maxsize=4)
 def noise_bank(work: int) -> dict[str, np.ndarray]:
     """Fixed noise images (2*work square, float32, about zero mean, unit-ish amplitude)."""
     rng = np.random.default_rng(12345)
@@ -29,7 +27,7 @@ def noise_bank(work: int) -> dict[str, np.ndarray]:
 
     fine = cv2.GaussianBlur(rng.standard_normal((s, s)).astype(np.float32), (0, 0), 0.7) * 2.2
     streak = cv2.resize(rng.standard_normal((s // 16, s)).astype(np.float32), (s, s), interpolation=cv2.INTER_LINEAR)
-    return read_only({"fine": fine, "mid": field(s // 12), "low": field(s // 96) * 0.8, "streak": streak})
+    return {"fine": fine, "mid": field(s // 12), "low": field(s // 96) * 0.8, "streak": streak}
 
 
 class Noise:
@@ -56,7 +54,7 @@ def _smooth_band(x: np.ndarray, duty: float, aa: float) -> np.ndarray:
     return np.clip((duty / 2 - d) / max(aa, 1e-4) + 0.5, 0.0, 1.0)
 
 
-@functools.lru_cache(maxsize=64)
+@read_only_cache(maxsize=64)
 def pattern_tile(pattern: str, seed: int, n: int = 96) -> np.ndarray:
     """(n, n, 2) float32 tile: channel 0 = share of colour 2, channel 1 = share of a third accent colour."""
     rng = np.random.default_rng(seed)
@@ -87,7 +85,7 @@ def pattern_tile(pattern: str, seed: int, n: int = 96) -> np.ndarray:
         b = cv2.resize(np.tile(b, (3, 3)), (3 * n, 3 * n), interpolation=cv2.INTER_CUBIC)[n:2 * n, n:2 * n]
         ch0 = (a > 0.15).astype(np.float32)
         ch1 = ((b > 0.6) & (a <= 0.15)).astype(np.float32)
-    return read_only(np.stack([ch0, ch1], axis=2))
+    return np.stack([ch0, ch1], axis=2)
 
 
 def _sample_tile(tile: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -172,7 +170,7 @@ def _word(rng: np.random.Generator) -> str:
     return "".join(str(rng.choice(_SYLLABLES)) for _ in range(int(rng.integers(1, 4))))[:9]
 
 
-@functools.lru_cache(maxsize=64)
+@read_only_cache(maxsize=64)
 def print_art(kind: str, seed: int, h: int = 96, w: int = 128) -> np.ndarray:
     """(h, w) float32 coverage of a garment print (text, logo, graphic, number) drawn from seed."""
     rng = np.random.default_rng(seed)
@@ -226,7 +224,7 @@ def print_art(kind: str, seed: int, h: int = 96, w: int = 128) -> np.ndarray:
                 cv2.line(img, (x - s, y + s), (x + s, y - s), 255, int(rng.integers(2, 6)), cv2.LINE_AA)
         if rng.random() < 0.5:
             text_line(_word(rng), int(0.85 * h), 0.7)
-    return read_only(img.astype(np.float32) / 255.0)
+    return img.astype(np.float32) / 255.0
 
 
 def fabric_image(fab: Fabric, width_m: float, z_top: float, height_m: float, size: int = 128) -> np.ndarray:

@@ -20,7 +20,7 @@ import numpy as np
 
 from simgen.humanoid.looks.body_mesh import REGION_INDEX, BodyMesh
 from simgen.humanoid.looks.uvraster import TexelGeometry, mesh_normals, texel_geometry
-from simgen.readonly import read_only
+from simgen.readonly import read_only_cache
 
 _R = REGION_INDEX
 ARM_REGIONS = {s: (_R[f"{s}_upper_arm"], _R[f"{s}_forearm"], _R[f"{s}_hand"]) for s in ("left", "right")}
@@ -185,7 +185,7 @@ def _ao_texels(mesh: BodyMesh, g: TexelGeometry) -> np.ndarray:
     return (1.0 - np.clip(val, 0.0, 1.0) * 0.45).astype(np.float32)
 
 
-@functools.lru_cache(maxsize=6)
+@read_only_cache(maxsize=6)
 def _concavity(mesh: BodyMesh) -> np.ndarray:
     """(V,) 0 (flat or convex) .. 1 (deep crease): the umbrella Laplacian along the normal, smoothed, scaled."""
     v = mesh.vertices.astype(np.float64)
@@ -209,7 +209,7 @@ def _concavity(mesh: BodyMesh) -> np.ndarray:
     c = (lap * n).sum(1) / elen.clip(1e-5)
     for _ in range(4):
         c = 0.5 * c + 0.5 * smooth(c)
-    return read_only(np.clip(c * 1.8, 0.0, 1.0).astype(np.float32))
+    return np.clip(c * 1.8, 0.0, 1.0).astype(np.float32)
 
 
 @dataclass(frozen=True, eq=False)

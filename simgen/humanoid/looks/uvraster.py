@@ -8,7 +8,6 @@ so mip-mapping does not bleed background into seams.
 
 from __future__ import annotations
 
-import functools
 import hashlib
 from dataclasses import dataclass
 
@@ -16,7 +15,7 @@ import cv2
 import numpy as np
 
 from simgen.humanoid.looks.body_mesh import BodyMesh
-from simgen.readonly import read_only
+from simgen.readonly import read_only_cache
 
 _SHIFT = 4  # sub-pixel bits for cv2.fillConvexPoly
 
@@ -125,6 +124,6 @@ def texel_geometry(mesh: BodyMesh, size: int) -> TexelGeometry:
                          region=mesh.region[vert], vertex=vert.astype(np.int32))
 
 
-@functools.lru_cache(maxsize=8)
+@read_only_cache(maxsize=8)
 def mesh_normals(mesh: BodyMesh) -> np.ndarray:  # BodyMesh hashes by identity
-    return read_only(vertex_normals(mesh.vertices, mesh.faces))
+    return vertex_normals(mesh.vertices, mesh.faces)

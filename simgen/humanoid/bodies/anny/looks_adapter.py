@@ -7,15 +7,13 @@ provider and its registry entry (``simgen.humanoid.bodies``) call.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from simgen.humanoid import looks
 from simgen.humanoid.bodies.anny.body import AnnyBody, age_years
 from simgen.humanoid.bodies.lofted.appearance import Appearance
 from simgen.humanoid.looks.body_mesh import REGIONS, BodyMesh
-from simgen.readonly import read_only
+from simgen.readonly import read_only_cache
 
 
 def anny_look(seed: int, body: AnnyBody | None = None) -> looks.Look:
@@ -81,7 +79,7 @@ def _classes() -> tuple[str, ...]:
     return (*REGIONS, _HAIR, _IRIS)
 
 
-@functools.lru_cache(maxsize=8)
+@read_only_cache(maxsize=8)
 def paint_classes(mesh: BodyMesh, size: int = 512) -> np.ndarray:
     """(size, size) uint8 paint class per texel (index into REGIONS + hair, iris; 255 where unused), row 0 =
     v = 1: each triangle takes the class of its region, the scalp above the ears is hair, the front of the eyes
@@ -124,7 +122,7 @@ def paint_classes(mesh: BodyMesh, size: int = 512) -> np.ndarray:
             shifted = np.roll(img, step, axis=axis)
             gap = (img == 255) & (shifted != 255)
             img[gap] = shifted[gap]
-    return read_only(img)
+    return img
 
 
 def flat_texture(app: Appearance, mesh: BodyMesh, size: int = 512) -> np.ndarray:

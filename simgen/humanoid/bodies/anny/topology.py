@@ -6,13 +6,11 @@ Frames: Anny's own (+x = the body's left, -y = forward, +z = up) and the skeleto
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from simgen.humanoid.bodies.anny.basis import PHENOTYPES, AnnyBasis, load_basis
 from simgen.humanoid.skeleton import BODY_NAMES
-from simgen.readonly import read_only
+from simgen.readonly import read_only_cache
 
 #: Anny's frame -> the skeleton's: x forward = Anny's -y, y left = Anny's +x, z up.
 ANNY_TO_SKELETON = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
@@ -62,7 +60,7 @@ def bone_body(label: str) -> str:
     raise ValueError(f"Anny bone {label!r} has no skeleton body")
 
 
-@functools.lru_cache(maxsize=1)
+@read_only_cache(maxsize=1)
 def topology() -> dict[str, np.ndarray]:
     """Phenotype-independent facts: bone -> body map, merged weights, landmark vertex sets."""
     basis = load_basis()
@@ -81,13 +79,13 @@ def topology() -> dict[str, np.ndarray]:
     w /= w.sum(axis=1, keepdims=True)
     dominant = order[:, 0]
     mean_v, mean_b = to_skeleton_frame(*basis.rest_shape({p: 0.5 for p in PHENOTYPES}))
-    return read_only({
+    return {
         "body_index": body_index,
         "weights": w,
         "weight_body": order,
         "dominant": dominant,
         **landmark_vertices(basis, mean_v, mean_b),
-    })
+    }
 
 
 def to_skeleton_frame(v: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
